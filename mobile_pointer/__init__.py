@@ -1,0 +1,47 @@
+"""mobile-pointer: keep a pan/tilt arm on a moving platform pointed at a target.
+
+A reproduction, and a check, of Gomes & Ferreira, "Manipulator control on a
+mobile robot": the robot in URDF, Pinocchio dynamics, computed-torque
+control with critically damped optimal gains, and a meshcat view.
+"""
+
+from .errors import (
+    InvalidInputError,
+    MobilePointerError,
+    ModelAssumptionError,
+    NonholonomicConstraintError,
+    PointingSingularityError,
+    RobotDescriptionError,
+    ScenarioError,
+)
+from .platform import (
+    PlatformState,
+    PlatformTrajectory,
+    WheelSpeedProfile,
+    default_wheel_speed_profile,
+)
+from .pointing import PointingReference, pointing_reference, wrap_angle
+from .robot import JointLimits, Robot, RobotParameters, load_robot
+
+__all__ = [
+    "InvalidInputError",
+    "JointLimits",
+    "MobilePointerError",
+    "ModelAssumptionError",
+    "NonholonomicConstraintError",
+    "PlatformState",
+    "PlatformTrajectory",
+    "PointingReference",
+    "PointingSingularityError",
+    "Robot",
+    "RobotDescriptionError",
+    "RobotParameters",
+    "ScenarioError",
+    "WheelSpeedProfile",
+    "default_wheel_speed_profile",
+    "load_robot",
+    "pointing_reference",
+    "wrap_angle",
+]
+
+__version__ = "0.1.0"

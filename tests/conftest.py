@@ -1,0 +1,24 @@
+"""Shared fixtures: one robot per session (loading the URDF takes ~50 ms)."""
+
+from __future__ import annotations
+
+import pytest
+
+import mobile_pointer as mp
+
+
+@pytest.fixture(scope="session")
+def robot() -> mp.Robot:
+    return mp.load_robot()
+
+
+@pytest.fixture(scope="session")
+def params(robot: mp.Robot) -> mp.RobotParameters:
+    return robot.parameters
+
+
+@pytest.fixture(scope="session")
+def default_path(params: mp.RobotParameters) -> mp.PlatformTrajectory:
+    return mp.PlatformTrajectory(
+        mp.default_wheel_speed_profile(), params.wheel_radius, params.track
+    )
