@@ -14,6 +14,7 @@ from .errors import (
     RobotDescriptionError,
     ScenarioError,
 )
+from .plant import PrescribedPlatformPlant
 from .platform import (
     PlatformState,
     PlatformTrajectory,
@@ -21,6 +22,7 @@ from .platform import (
     default_wheel_speed_profile,
 )
 from .pointing import PointingReference, pointing_reference, wrap_angle
+from .reactions import PlatformReactions, platform_reactions
 from .robot import JointLimits, Robot, RobotParameters, load_robot
 
 __all__ = [
@@ -29,10 +31,12 @@ __all__ = [
     "MobilePointerError",
     "ModelAssumptionError",
     "NonholonomicConstraintError",
+    "PlatformReactions",
     "PlatformState",
     "PlatformTrajectory",
     "PointingReference",
     "PointingSingularityError",
+    "PrescribedPlatformPlant",
     "Robot",
     "RobotDescriptionError",
     "RobotParameters",
@@ -40,6 +44,7 @@ __all__ = [
     "WheelSpeedProfile",
     "default_wheel_speed_profile",
     "load_robot",
+    "platform_reactions",
     "pointing_reference",
     "wrap_angle",
 ]

@@ -7,10 +7,8 @@ physical parameter the rest of the code needs (Table 2 of the paper) into a
 :class:`RobotParameters`. Nothing else in the package holds a physical
 constant.
 
-Configuration convention (``q``, 5 numbers): ``(x, y, heading, pan, tilt)``
-[m, m, rad, rad, rad]; ``v`` is its time derivative. Pinocchio represents the
-two continuous joints (heading, pan) by ``(cos, sin)`` pairs, so its own
-configuration has 7 numbers: :meth:`Robot.pinocchio_configuration` converts.
+Configurations are ``q = (x, y, heading, pan, tilt)``; see
+:mod:`mobile_pointer.configuration` for Pinocchio's 7-vector.
 """
 
 from __future__ import annotations
@@ -24,7 +22,14 @@ import numpy as np
 import pinocchio as pin
 import yourdfpy
 
-from .errors import ModelAssumptionError, RobotDescriptionError
+from .configuration import CONFIGURATION_NAMES, to_pinocchio
+from .dynamics import (
+    DYNAMICS_METHODS,
+    AnalyticArmDynamics,
+    PinocchioArmDynamics,
+    validate_state,
+)
+from .errors import InvalidInputError, ModelAssumptionError, RobotDescriptionError
 
 __all__ = [
     "ARM_JOINTS",
@@ -37,8 +42,6 @@ __all__ = [
     "load_robot",
 ]
 
-#: Names of the five configuration coordinates, in URDF/Pinocchio joint order.
-CONFIGURATION_NAMES = ("x", "y", "heading", "pan", "tilt")
 #: Prescribed platform joints.
 PLATFORM_JOINTS = ("platform_x", "platform_y", "platform_heading")
 #: Actuated arm joints (pan = theta_2, tilt = theta_3 of the paper).
@@ -168,6 +171,7 @@ class Robot:
         self.parameters = _read_parameters(self.model, self.urdf)
         self.arm_limits = {name: _joint_limits(self.urdf, name) for name in ARM_JOINTS}
         self._model_assumption_problem = _hand_model_problem(self.model)
+        self._arm_dynamics: dict[str, object] = {}
 
     def __repr__(self) -> str:
         return f"Robot(urdf_path={str(self.urdf_path)!r})"
@@ -182,18 +186,7 @@ class Robot:
         Returns:
             ``(x, y, cos heading, sin heading, cos pan, sin pan, tilt)``.
         """
-        x, y, heading, pan, tilt = q
-        return np.array(
-            [
-                x,
-                y,
-                math.cos(heading),
-                math.sin(heading),
-                math.cos(pan),
-                math.sin(pan),
-                tilt,
-            ]
-        )
+        return to_pinocchio(q)
 
     def frame_in_world(self, q: np.ndarray, frame: str = "arm_tip") -> np.ndarray:
         """Pose of a URDF frame in the world, by Pinocchio forward kinematics.
@@ -216,6 +209,59 @@ class Robot:
             self.model, self.data, self.pinocchio_configuration(q)
         )
         return self.data.oMf[frame_id].homogeneous.copy()
+
+    def arm_dynamics(
+        self,
+        q: np.ndarray,
+        v: np.ndarray,
+        platform_acceleration: np.ndarray,
+        method: str = "pinocchio",
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Arm inertia M_M and bias h_M with the platform prescribed (Eq. 14).
+
+        ``M_M @ [pan_acc, tilt_acc] + h_M = [tau_pan, tau_tilt]``.
+
+        Args:
+            q: ``(x, y, heading, pan, tilt)`` [m, m, rad, rad, rad].
+            v: Its time derivative [m/s, m/s, rad/s, rad/s, rad/s].
+            platform_acceleration: ``(d2x/dt2, d2y/dt2, heading_acc)`` in the
+                world [m/s^2, m/s^2, rad/s^2].
+            method: ``"pinocchio"`` (CRBA and RNEA) or ``"analytic"`` (the
+                hand-derived Eqs. 16-17, corrected).
+
+        Returns:
+            ``(M_M, h_M)``, shapes (2, 2) [kg m^2] and (2,) [N m].
+
+        Raises:
+            InvalidInputError: For a wrong shape, a non-finite entry or an
+                unknown method.
+            NonholonomicConstraintError: With ``"analytic"``, if the platform
+                slides sideways.
+            ModelAssumptionError: With ``"analytic"``, if the URDF's mass
+                layout is not the one the hand-derived model assumes.
+        """
+        q, v, platform_acceleration = validate_state(q, v, platform_acceleration)
+        return self.arm_dynamics_function(method)(q, v, platform_acceleration)
+
+    def arm_dynamics_function(self, method: str = "pinocchio"):
+        """The (cached) unchecked evaluator behind :meth:`arm_dynamics`.
+
+        Args:
+            method: One of ``DYNAMICS_METHODS``.
+
+        Returns:
+            A callable ``(q, v, platform_acceleration) -> (M_M, h_M)`` that does
+            not validate its inputs (for hot loops).
+        """
+        if method not in DYNAMICS_METHODS:
+            raise InvalidInputError("method", method, f"one of {DYNAMICS_METHODS}")
+        if method not in self._arm_dynamics:
+            if method == "analytic":
+                self.require_hand_model()
+                self._arm_dynamics[method] = AnalyticArmDynamics(self.parameters)
+            else:
+                self._arm_dynamics[method] = PinocchioArmDynamics(self.model)
+        return self._arm_dynamics[method]
 
     def require_hand_model(self) -> None:
         """Raise if the URDF breaks an assumption of the hand-derived model.

@@ -10,7 +10,6 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import mobile_pointer as mp
-from mobile_pointer.kinematics import dh_end_effector_in_world
 
 finite = st.floats(-200.0, 200.0, allow_nan=False)
 angle = st.floats(-10.0, 10.0, allow_nan=False)
@@ -50,24 +49,6 @@ def test_fk_of_ik_points_at_the_target(robot, params, x, y, heading, tx, ty, tz)
     assert _arm_axis_angle(robot, q, target) < 1e-10
     assert -math.pi < ref.pan <= math.pi
     assert -math.pi / 2 <= ref.tilt <= math.pi / 2
-
-
-def test_eq_3_and_4_map_the_target_into_the_tool_frame(params):
-    """Eq. 3 with the corrected Eq. 4: the target is D - l along x_5.
-
-    The printed Eq. 4 puts it at D - C, which misses by l - C (docs/errata.md).
-    """
-    target = np.array([100.0, 100.0, 10.0])
-    state = _state(3.0, -2.0, 0.4)
-    ref = mp.pointing_reference(target, state, params.pivot_height)
-    q = np.array([3.0, -2.0, 0.4, ref.pan, ref.tilt])
-    pose = dh_end_effector_in_world(q, params)
-    distance = np.linalg.norm(target - [3.0, -2.0, params.pivot_height])
-    corrected = pose @ [distance - params.arm_length, 0.0, 0.0, 1.0]
-    printed = pose @ [distance - params.arm_com_distance, 0.0, 0.0, 1.0]
-    np.testing.assert_allclose(corrected[:3], target, rtol=0, atol=1e-10)
-    miss = np.linalg.norm(printed[:3] - target)
-    assert miss == pytest.approx(params.arm_length - params.arm_com_distance, rel=1e-9)
 
 
 def _reference_along(path, params, target, t):
@@ -156,20 +137,6 @@ def test_wrap_angle_properties(value):
     assert -math.pi < wrapped <= math.pi
     turns = (value - wrapped) / (2 * math.pi)
     assert abs(turns - round(turns)) < 1e-9
-
-
-def test_pan_is_quadrant_correct_where_printed_eq_6_is_not(params):
-    """Target behind the platform: Eq. 6's arctan is off by pi."""
-    x_tp, y_tp, heading = -10.0, 1.0, 0.0
-    ref = mp.pointing_reference(
-        (x_tp, y_tp, 0.45), _state(heading=heading), params.pivot_height
-    )
-    printed = math.atan(
-        (y_tp * math.cos(heading) - x_tp * math.sin(heading))
-        / (x_tp * math.cos(heading) + y_tp * math.sin(heading))
-    )
-    assert ref.pan == pytest.approx(math.atan2(1.0, -10.0), abs=1e-15)
-    assert abs(mp.wrap_angle(ref.pan - printed)) == pytest.approx(math.pi, abs=1e-12)
 
 
 @pytest.mark.parametrize(

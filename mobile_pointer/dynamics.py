@@ -1,0 +1,321 @@
+"""Arm equations of motion with the platform prescribed (Eqs. 14-17).
+
+``M_M(q) [pan_acc, tilt_acc] + h_M(q, v, platform_acceleration) = [tau_pan,
+tau_tilt]`` (Eq. 14), computed two ways:
+
+* ``"pinocchio"``: M_M is the arm block of the CRBA joint-space inertia, h_M
+  the arm rows of RNEA with the platform's prescribed acceleration and zero
+  arm acceleration. Valid for any URDF.
+* ``"analytic"``: our re-derivation of the Lagrangian model in path
+  coordinates (s, heading), Eqs. 14-17 corrected (see ``docs/errata.md``)::
+
+      psi_rate = yaw_rate + pan_rate,     A = I2 + M2 C^2,   B = A - I2_axial
+      M11 = I1 + I2_axial + B cos^2(tilt),          M22 = A,    M12 = 0
+      h11 = M11 yaw_acc - 2 B sin(tilt) cos(tilt) tilt_rate psi_rate
+            - M2 C cos(tilt) (s_acc sin(pan) - s_rate yaw_rate cos(pan))
+      h21 = B sin(tilt) cos(tilt) psi_rate^2 + M2 g C cos(tilt)
+            - M2 C sin(tilt) (s_acc cos(pan) + s_rate yaw_rate sin(pan))
+
+  It needs the URDF's mass layout (``Robot.require_hand_model``) and a
+  platform that does not slide sideways.
+
+The Lagrange equations hold for the arm coordinates even though s is not a
+true coordinate: the arm's equations involve the platform only through its
+velocity and acceleration, which path coordinates describe exactly. (They do
+*not* hold for s and heading themselves; see :mod:`mobile_pointer.reactions`.)
+"""
+
+from __future__ import annotations
+
+import math
+from typing import TYPE_CHECKING, NamedTuple
+
+import numpy as np
+import pinocchio as pin
+
+from .configuration import to_pinocchio
+from .errors import InvalidInputError, NonholonomicConstraintError
+
+if TYPE_CHECKING:
+    from .robot import RobotParameters
+
+__all__ = [
+    "DYNAMICS_METHODS",
+    "NONHOLONOMIC_TOLERANCE",
+    "AnalyticArmDynamics",
+    "ArmTerms",
+    "PathState",
+    "PinocchioArmDynamics",
+    "hand_derived_terms",
+    "path_state_from_world",
+    "validate_state",
+    "world_state_from_path",
+]
+
+#: Names accepted by ``Robot.arm_dynamics(method=...)``.
+DYNAMICS_METHODS = ("pinocchio", "analytic")
+#: Relative tolerance on the no-side-slip constraint (lateral velocity and
+#: lateral acceleration), scaled by 1 + the magnitudes involved.
+NONHOLONOMIC_TOLERANCE = 1e-9
+
+
+class PathState(NamedTuple):
+    """Robot state in path coordinates (Eq. 7), platform motion included.
+
+    Attributes:
+        heading: theta_1 [rad].
+        pan: theta_2 [rad].
+        tilt: theta_3 [rad].
+        speed: ds/dt [m/s].
+        yaw_rate: d(theta_1)/dt [rad/s].
+        pan_rate: d(theta_2)/dt [rad/s].
+        tilt_rate: d(theta_3)/dt [rad/s].
+        acceleration: d^2 s/dt^2 [m/s^2].
+        yaw_acceleration: d^2(theta_1)/dt^2 [rad/s^2].
+    """
+
+    heading: float
+    pan: float
+    tilt: float
+    speed: float
+    yaw_rate: float
+    pan_rate: float
+    tilt_rate: float
+    acceleration: float
+    yaw_acceleration: float
+
+
+class ArmTerms(NamedTuple):
+    """The entries of M_M and h_M (Eqs. 15-17), h split into named terms.
+
+    Attributes:
+        m11: Pan inertia [kg m^2].
+        m22: Tilt inertia [kg m^2].
+        m12: Pan/tilt coupling inertia [kg m^2].
+        h_pan: Terms of h_11 [N m], by name.
+        h_tilt: Terms of h_21 [N m], by name.
+    """
+
+    m11: float
+    m22: float
+    m12: float
+    h_pan: dict[str, float]
+    h_tilt: dict[str, float]
+
+    def matrices(self) -> tuple[np.ndarray, np.ndarray]:
+        """Return ``(M_M, h_M)`` as arrays of shapes (2, 2) and (2,)."""
+        return (
+            np.array([[self.m11, self.m12], [self.m12, self.m22]]),
+            np.array([sum(self.h_pan.values()), sum(self.h_tilt.values())]),
+        )
+
+
+def hand_derived_terms(params: RobotParameters, state: PathState) -> ArmTerms:
+    """Eqs. 16-17, re-derived and corrected, term by term.
+
+    Args:
+        params: Robot parameters (from the URDF).
+        state: Robot state in path coordinates.
+
+    Returns:
+        M_M entries and the named terms of h_M.
+    """
+    m2c = params.arm_mass * params.arm_com_distance
+    a = params.arm_transverse_inertia + m2c * params.arm_com_distance
+    b = a - params.arm_axial_inertia
+    c2, s2 = math.cos(state.pan), math.sin(state.pan)
+    c3, s3 = math.cos(state.tilt), math.sin(state.tilt)
+    psi_rate = state.yaw_rate + state.pan_rate
+    m11 = params.pan_link_yaw_inertia + params.arm_axial_inertia + b * c3 * c3
+    centripetal = state.speed * state.yaw_rate  # lateral accel. of the pivot
+    return ArmTerms(
+        m11=m11,
+        m22=a,
+        m12=0.0,
+        h_pan={
+            "heading_acceleration": m11 * state.yaw_acceleration,
+            "path_acceleration": -m2c * c3 * s2 * state.acceleration,
+            "tilt_pan_coupling": -2.0 * b * s3 * c3 * state.tilt_rate * psi_rate,
+            "centripetal": m2c * c3 * c2 * centripetal,
+        },
+        h_tilt={
+            "path_acceleration": -m2c * s3 * c2 * state.acceleration,
+            "speed_tilt_rate": 0.0,
+            "centrifugal": b * s3 * c3 * psi_rate * psi_rate,
+            "centripetal": -m2c * s3 * s2 * centripetal,
+            "gravity": m2c * params.gravity * c3,
+        },
+    )
+
+
+def validate_state(
+    q: np.ndarray, v: np.ndarray, platform_acceleration: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Check shapes and finiteness of a robot state.
+
+    Args:
+        q: ``(x, y, heading, pan, tilt)`` [m, m, rad, rad, rad].
+        v: Its time derivative, shape (5,).
+        platform_acceleration: ``(d2x/dt2, d2y/dt2, heading_acc)`` in the world.
+
+    Returns:
+        The three inputs as float arrays.
+
+    Raises:
+        InvalidInputError: Naming the first input of wrong shape or with a
+            non-finite entry.
+    """
+    arrays = []
+    for name, value, size in (
+        ("q", q, 5),
+        ("v", v, 5),
+        ("platform_acceleration", platform_acceleration, 3),
+    ):
+        array = np.asarray(value, dtype=float)
+        if array.shape != (size,):
+            raise InvalidInputError(
+                name, value, f"an array of shape ({size},)", f"{array.shape=}"
+            )
+        if not np.all(np.isfinite(array)):
+            raise InvalidInputError(name, value, "finite entries")
+        arrays.append(array)
+    return arrays[0], arrays[1], arrays[2]
+
+
+def path_state_from_world(
+    q: np.ndarray, v: np.ndarray, platform_acceleration: np.ndarray
+) -> PathState:
+    """Convert a world-frame state to path coordinates (s, heading).
+
+    Args:
+        q: ``(x, y, heading, pan, tilt)``.
+        v: Its time derivative.
+        platform_acceleration: ``(d2x/dt2, d2y/dt2, heading_acc)``.
+
+    Returns:
+        The state in path coordinates.
+
+    Raises:
+        NonholonomicConstraintError: If the platform moves sideways, or its
+            lateral acceleration is not the centripetal ``speed * yaw_rate``.
+    """
+    heading = q[2]
+    c, s = math.cos(heading), math.sin(heading)
+    vx, vy, yaw_rate = v[0], v[1], v[2]
+    ax, ay = platform_acceleration[0], platform_acceleration[1]
+    speed = vx * c + vy * s
+    lateral_speed = -vx * s + vy * c
+    if abs(lateral_speed) > NONHOLONOMIC_TOLERANCE * (1.0 + abs(speed)):
+        raise NonholonomicConstraintError(
+            "v[0:2]",
+            (float(vx), float(vy)),
+            f"a velocity along the heading {heading:.6g} rad (no side slip)",
+            f"lateral speed {lateral_speed:.3g} m/s",
+        )
+    lateral_acc = -ax * s + ay * c
+    centripetal = speed * yaw_rate
+    if abs(lateral_acc - centripetal) > NONHOLONOMIC_TOLERANCE * (
+        1.0 + abs(centripetal) + abs(ax) + abs(ay)
+    ):
+        raise NonholonomicConstraintError(
+            "platform_acceleration[0:2]",
+            (float(ax), float(ay)),
+            f"a lateral acceleration = speed * yaw_rate = {centripetal:.6g} m/s^2",
+            f"lateral acceleration {lateral_acc:.6g} m/s^2",
+        )
+    return PathState(
+        float(heading),
+        float(q[3]),
+        float(q[4]),
+        float(speed),
+        float(yaw_rate),
+        float(v[3]),
+        float(v[4]),
+        float(ax * c + ay * s),
+        float(platform_acceleration[2]),
+    )
+
+
+def world_state_from_path(
+    state: PathState, x: float = 0.0, y: float = 0.0
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Inverse of :func:`path_state_from_world`, for a platform at (x, y).
+
+    Args:
+        state: Robot state in path coordinates.
+        x: World x of the platform reference point [m].
+        y: World y of the platform reference point [m].
+
+    Returns:
+        ``(q, v, platform_acceleration)`` in the world frame.
+    """
+    c, s = math.cos(state.heading), math.sin(state.heading)
+    centripetal = state.speed * state.yaw_rate
+    q = np.array([x, y, state.heading, state.pan, state.tilt])
+    v = np.array(
+        [
+            state.speed * c,
+            state.speed * s,
+            state.yaw_rate,
+            state.pan_rate,
+            state.tilt_rate,
+        ]
+    )
+    platform_acceleration = np.array(
+        [
+            state.acceleration * c - centripetal * s,
+            state.acceleration * s + centripetal * c,
+            state.yaw_acceleration,
+        ]
+    )
+    return q, v, platform_acceleration
+
+
+class PinocchioArmDynamics:
+    """M_M and h_M from Pinocchio's CRBA and RNEA (Eq. 14).
+
+    Holds its own ``pinocchio.Data`` and work arrays, so one instance can sit
+    in a simulation's hot loop. Inputs are not validated here; use
+    :func:`validate_state` (``Robot.arm_dynamics`` does).
+
+    Args:
+        model: Pinocchio model of the robot (nq = 7, nv = 5).
+    """
+
+    def __init__(self, model: pin.Model) -> None:
+        self.model = model
+        self.data = model.createData()
+        self._q = np.zeros(model.nq)
+        self._a = np.zeros(model.nv)
+
+    def __call__(
+        self, q: np.ndarray, v: np.ndarray, platform_acceleration: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Return ``(M_M, h_M)``, shapes (2, 2) and (2,)."""
+        qp = to_pinocchio(q, self._q)
+        self._a[:3] = platform_acceleration
+        mass = pin.crba(self.model, self.data, qp)  # full symmetric in pin >= 3
+        bias = pin.rnea(self.model, self.data, qp, v, self._a)
+        return mass[3:, 3:].copy(), bias[3:].copy()
+
+
+class AnalyticArmDynamics:
+    """M_M and h_M from the hand-derived model (Eqs. 16-17, corrected).
+
+    Args:
+        params: Robot parameters (from the URDF).
+    """
+
+    def __init__(self, params: RobotParameters) -> None:
+        self.params = params
+
+    def __call__(
+        self, q: np.ndarray, v: np.ndarray, platform_acceleration: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Return ``(M_M, h_M)``, shapes (2, 2) and (2,).
+
+        Raises:
+            NonholonomicConstraintError: If the platform state slides sideways.
+        """
+        state = path_state_from_world(q, v, platform_acceleration)
+        return hand_derived_terms(self.params, state).matrices()
