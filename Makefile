@@ -15,7 +15,7 @@ $(STAMP): pyproject.toml
 	touch $(STAMP)
 
 run: $(STAMP)
-	$(BIN)/python examples/kinematics_demo.py
+	$(BIN)/mobile-pointer simulate --out results
 
 lint: $(STAMP)
 	$(BIN)/ruff check .

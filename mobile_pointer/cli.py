@@ -50,6 +50,94 @@ def _cmd_check(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _scenario(args: argparse.Namespace):
+    from .scenario import load_scenario, resolve_scenario
+
+    scenario = load_scenario(args.config)
+    if getattr(args, "gains", None):
+        data = scenario.as_dict()
+        data["simulation"]["gains"] = args.gains
+        scenario = resolve_scenario(data, scenario.source)
+    return scenario
+
+
+def _cmd_simulate(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from .plots import save_figures
+    from .results import summary_document, write_results
+    from .robot import load_robot
+    from .simulation import PointingSimulation
+
+    scenario = _scenario(args)
+    simulation = PointingSimulation(load_robot(args.urdf), scenario)
+    runs = {}
+    for name in scenario.gain_sets():
+        LOG.info("simulating with the %s gains ...", name)
+        runs[name] = simulation.run(name)
+    document = summary_document(scenario.as_dict(), runs)
+    e_max = {j: scenario[f"gains.{j}.e_max"] for j in ("pan", "tilt")}
+    writers = [lambda d: save_figures(runs, scenario["target.position"], e_max, d)]
+    out = Path(args.out)
+    written = write_results(out, document, runs, writers)
+    for path in written:
+        print(f"wrote {path}", file=sys.stderr)
+    _emit(document, args.json, lambda: _simulate_text(document, out))
+    return EXIT_OK
+
+
+def _simulate_text(document: dict[str, Any], out) -> str:
+    lines = [
+        f"{'gains':16s} {'|e(t_f)| pan':>13s} {'tilt':>10s} "
+        f"{'peak tau pan':>13s} {'tilt':>8s}  [rad, N m]"
+    ]
+    for name, run in document["runs"].items():
+        e, tau = run["error_at_tf"], run["peak_torque"]
+        lines.append(
+            f"{name:16s} {e['pan']:13.3e} {e['tilt']:10.3e} "
+            f"{tau['pan']:13.2f} {tau['tilt']:8.2f}"
+        )
+    lines.append(
+        f"Results and figures in {out}/ (open {out}/animation.html in a browser)"
+        if (out / "animation.html").exists()
+        else f"Results and figures in {out}/"
+    )
+    return "\n".join(lines)
+
+
+def _cmd_gains(args: argparse.Namespace) -> int:
+    from .simulation import gain_report
+
+    report = gain_report(_scenario(args))
+    _emit(report, args.json, lambda: _gains_text(report))
+    return EXIT_OK
+
+
+def _gains_text(report: dict[str, Any]) -> str:
+    finite = report["riccati_finite"]
+    lines = [
+        "Gains (cf. Table 3)",
+        f"{'':6s} {'':3s} {'optimal':>16s} {'Riccati':>16s} {'Riccati, t_f':>16s}",
+        f"{'':6s} {'':3s} {'':>16s} {'(t_f = inf)':>16s} {'(at t = 0)':>16s}",
+    ]
+    for joint in ("pan", "tilt"):
+        for gain in ("kp", "kv"):
+            lines.append(
+                f"{joint:6s} {gain:3s} {report['optimal'][joint][gain]:16.10g} "
+                f"{report['riccati'][joint][gain]:16.10g} "
+                f"{finite[joint][gain][0]:16.10g}"
+            )
+    horizon = report["assumptions"]["horizon"]
+    pan = report["assumptions"]["pan"]
+    lines.append(
+        f"Assumptions: t_f = {horizon:g} s, e_max = {pan['e_max']:g} rad, "
+        f"e_rate_max = {pan['e_rate_max']:g} rad/s, design initial error "
+        f"{pan['design_initial_error']:.6g} rad at rate "
+        f"{pan['design_initial_error_rate']:g} rad/s (pan; --json for all)"
+    )
+    return "\n".join(lines)
+
+
 def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(  # exits with 2 on bad arguments
         prog="mobile-pointer",
@@ -58,6 +146,37 @@ def _parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("-v", "--verbose", action="store_true", help="log progress")
     sub = parser.add_subparsers(dest="command", required=True)
+
+    from .scenario import GAIN_CHOICES
+
+    simulate = sub.add_parser(
+        "simulate",
+        help="run a scenario (default: the "
+        "paper's) and write results, figures, animation",
+    )
+    simulate.add_argument("--config", default=None, help="scenario TOML file")
+    simulate.add_argument(
+        "--gains",
+        choices=GAIN_CHOICES,
+        default=None,
+        help="gain sets to simulate (default: the scenario's, "
+        "'both' = optimal and riccati)",
+    )
+    simulate.add_argument(
+        "--out", default="results", help="output directory (default: results/)"
+    )
+    simulate.add_argument(
+        "--urdf", default=None, help="URDF file (default: the package's)"
+    )
+    simulate.add_argument(
+        "--json", action="store_true", help="print the summary JSON on stdout"
+    )
+    simulate.set_defaults(handler=_cmd_simulate)
+
+    gains = sub.add_parser("gains", help="Table 3, computed: optimal and Riccati gains")
+    gains.add_argument("--config", default=None, help="scenario TOML file")
+    gains.add_argument("--json", action="store_true", help="print JSON only")
+    gains.set_defaults(handler=_cmd_gains)
 
     check = sub.add_parser(
         "check",

@@ -1,0 +1,318 @@
+"""Feedback gains for the linearised error dynamics (Section 4.2, Eqs. 23-28).
+
+After computed-torque feedback linearisation each joint's tracking error obeys
+``e'' = w`` with ``w = -K_v e' - K_p e`` (Eq. 24), and the criterion is
+
+    J = integral_0^t_f (q_1 e^2 + q_2 e'^2 + r w^2) dt             (Eq. 23)
+
+with ``q_1 = a / e_max^2``, ``q_2 = b / e_rate_max^2`` (Eq. 28: a = 3 for pan,
+2 for tilt, b = 1) and r = 1. Three gain sets:
+
+* :func:`critically_damped_gains`, the paper's choice: K_v^2 = 4 K_p
+  (Eq. 25), so ``e(t) = (e_0 + (e'_0 + lam e_0) t) exp(-lam t)`` with
+  ``lam = K_v / 2`` (Eq. 26), and J is minimised over lam. J is *not* a
+  quadratic function of the gains (the paper says it is): it is a rational
+  function of lam plus exp(-2 lam t_f) times another, growing like lam^3.
+  We solve dJ/dlam = 0 exactly (closed form, Brent's method), because J is so
+  flat at its minimum that minimising its value pins K_v only to ~1e-7.
+* :func:`riccati_gains`: the infinite-horizon LQR of the double integrator,
+  ``K_p = sqrt(q_1 / r)``, ``K_v = sqrt((q_2 + 2 sqrt(q_1 r)) / r)``, checked
+  against ``scipy.linalg.solve_continuous_are``.
+* :class:`FiniteHorizonGains`: the time-varying LQR gains from the Riccati
+  differential equation on [0, t_f] with no terminal weight. They do not
+  depend on the initial conditions (the paper says they do).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.integrate import solve_ivp
+from scipy.linalg import solve_continuous_are
+from scipy.optimize import brentq
+from scipy.special import gammainc
+
+from .errors import InvalidInputError, require_finite
+
+__all__ = [
+    "FiniteHorizonGains",
+    "GainWeights",
+    "PDGains",
+    "critically_damped_cost",
+    "critically_damped_cost_derivative",
+    "critically_damped_gains",
+    "riccati_gains",
+]
+
+_DOUBLE_INTEGRATOR_A = np.array([[0.0, 1.0], [0.0, 0.0]])
+_DOUBLE_INTEGRATOR_B = np.array([[0.0], [1.0]])
+
+
+@dataclass(frozen=True)
+class GainWeights:
+    """Weights of one joint's criterion (Eqs. 23, 28).
+
+    Attributes:
+        q_position: q_1, weight of e^2 [1/rad^2].
+        q_rate: q_2, weight of e'^2 [s^2/rad^2].
+        r_input: r, weight of w^2 [s^4/rad^2].
+    """
+
+    q_position: float
+    q_rate: float
+    r_input: float
+
+    def __post_init__(self) -> None:
+        for name in ("q_position", "q_rate", "r_input"):
+            value = require_finite(name, getattr(self, name))
+            if not value > 0.0:
+                raise InvalidInputError(name, value, "a weight > 0")
+
+    @classmethod
+    def from_tolerances(
+        cls,
+        e_max: float,
+        e_rate_max: float,
+        position_weight: float = 1.0,
+        rate_weight: float = 1.0,
+        input_weight: float = 1.0,
+    ) -> GainWeights:
+        """Eq. 28: ``Q = diag(position_weight / e_max^2, rate_weight / e_rate_max^2)``.
+
+        Args:
+            e_max: Admissible error [rad].
+            e_rate_max: Admissible error rate [rad/s].
+            position_weight: Numerator of q_1 (3 for pan, 2 for tilt in Eq. 28).
+            rate_weight: Numerator of q_2 (1 in Eq. 28).
+            input_weight: r (1 in Eq. 28).
+        """
+        for name, value in (("e_max", e_max), ("e_rate_max", e_rate_max)):
+            if not require_finite(name, value) > 0.0:
+                raise InvalidInputError(name, value, "a tolerance > 0")
+        return cls(
+            position_weight / e_max**2, rate_weight / e_rate_max**2, input_weight
+        )
+
+    def matrices(self) -> tuple[np.ndarray, np.ndarray]:
+        """Return ``(Q, R)``, shapes (2, 2) and (1, 1)."""
+        return np.diag([self.q_position, self.q_rate]), np.array([[self.r_input]])
+
+
+@dataclass(frozen=True)
+class PDGains:
+    """Constant gains of one joint.
+
+    Attributes:
+        kp: K_p [1/s^2].
+        kv: K_v [1/s].
+    """
+
+    kp: float
+    kv: float
+
+
+def _moments(lam: float, horizon: float, count: int) -> list[float]:
+    """I_n = integral_0^T t^n exp(-2 lam t) dt, n = 0..count-1, stable for all lam.
+
+    ``I_n = n! / (2 lam)^(n+1) P(n+1, 2 lam T)`` with P the regularised lower
+    incomplete gamma function (no cancellation for small lam T).
+    """
+    x = 2.0 * lam * horizon
+    return [
+        math.factorial(n) / (2.0 * lam) ** (n + 1) * float(gammainc(n + 1, x))
+        for n in range(count)
+    ]
+
+
+def _signal_factors(lam: float, e0: float, de0: float) -> list[tuple[float, ...]]:
+    """e, e' and w = e'' are each (p0 + p1 t) exp(-lam t) (Eq. 26).
+
+    Returns ``(p0, p1, dp0/dlam, dp1/dlam)`` for the three signals.
+    """
+    slope = de0 + lam * e0
+    return [
+        (e0, slope, 0.0, e0),
+        (de0, -lam * slope, 0.0, -(de0 + 2.0 * lam * e0)),
+        (
+            -2.0 * lam * de0 - lam * lam * e0,
+            lam * lam * slope,
+            -2.0 * de0 - 2.0 * lam * e0,
+            2.0 * lam * de0 + 3.0 * lam * lam * e0,
+        ),
+    ]
+
+
+def critically_damped_cost(
+    lam: float, weights: GainWeights, horizon: float, e0: float, de0: float = 0.0
+) -> float:
+    """J of Eq. 23 for critically damped gains K_v = 2 lam, K_p = lam^2.
+
+    Args:
+        lam: Decay rate lam = K_v / 2 [1/s], > 0.
+        weights: The criterion's weights.
+        horizon: t_f [s].
+        e0: Initial error [rad].
+        de0: Initial error rate [rad/s].
+
+    Returns:
+        J, in closed form.
+    """
+    moments = _moments(lam, horizon, 3)
+    total = 0.0
+    for weight, (p0, p1, _, _) in zip(
+        (weights.q_position, weights.q_rate, weights.r_input),
+        _signal_factors(lam, e0, de0),
+        strict=True,
+    ):
+        total += weight * (
+            p0 * p0 * moments[0] + 2.0 * p0 * p1 * moments[1] + p1 * p1 * moments[2]
+        )
+    return total
+
+
+def critically_damped_cost_derivative(
+    lam: float, weights: GainWeights, horizon: float, e0: float, de0: float = 0.0
+) -> float:
+    """dJ/dlam in closed form (uses dI_n/dlam = -2 I_(n+1)); same arguments."""
+    moments = _moments(lam, horizon, 4)
+    total = 0.0
+    for weight, (p0, p1, d0, d1) in zip(
+        (weights.q_position, weights.q_rate, weights.r_input),
+        _signal_factors(lam, e0, de0),
+        strict=True,
+    ):
+        total += weight * (
+            2.0
+            * (
+                p0 * d0 * moments[0]
+                + (d0 * p1 + p0 * d1) * moments[1]
+                + p1 * d1 * moments[2]
+            )
+            - 2.0
+            * (p0 * p0 * moments[1] + 2.0 * p0 * p1 * moments[2] + p1 * p1 * moments[3])
+        )
+    return total
+
+
+def critically_damped_gains(
+    weights: GainWeights, horizon: float, e0: float, de0: float = 0.0
+) -> PDGains:
+    """The paper's optimal gains: minimise J with K_v^2 = 4 K_p (Eqs. 25-27).
+
+    The global minimum is bracketed on a logarithmic grid of lam t_f in
+    [1e-3, 1e4], then dJ/dlam = 0 is solved to machine precision. With
+    ``de0 = 0`` (arm and platform at rest) the result does not depend on e0.
+
+    Args:
+        weights: The criterion's weights.
+        horizon: t_f [s], > 0.
+        e0: Design initial error [rad].
+        de0: Design initial error rate [rad/s].
+
+    Returns:
+        ``PDGains(kp=lam^2, kv=2 lam)``.
+
+    Raises:
+        InvalidInputError: For a non-positive horizon, both initial values
+            zero (J is then identically zero), or a minimum outside the grid.
+    """
+    horizon = require_finite("horizon", horizon)
+    if horizon <= 0.0:
+        raise InvalidInputError("horizon", horizon, "a time > 0 s")
+    e0, de0 = require_finite("e0", e0), require_finite("de0", de0)
+    if e0 == 0.0 and de0 == 0.0:
+        raise InvalidInputError("(e0, de0)", (e0, de0), "not both zero (J = 0)")
+    args = (weights, horizon, e0, de0)
+    grid = np.geomspace(1e-3, 1e4, 701) / horizon
+    values = [critically_damped_cost(lam, *args) for lam in grid]
+    best = int(np.argmin(values))
+    if best in (0, len(grid) - 1):
+        raise InvalidInputError(
+            "gain weights",
+            weights,
+            "weights whose optimum has 1e-3 < lam t_f < 1e4",
+            f"J is smallest at lam t_f = {grid[best] * horizon:.3g}",
+        )
+    lam = brentq(
+        critically_damped_cost_derivative,
+        grid[best - 1],
+        grid[best + 1],
+        args=args,
+        xtol=1e-300,
+        rtol=4.0 * np.finfo(float).eps,
+        maxiter=200,
+    )
+    return PDGains(kp=lam * lam, kv=2.0 * lam)
+
+
+def riccati_gains(weights: GainWeights) -> PDGains:
+    """Infinite-horizon LQR gains of the double integrator (Table 3, Riccati).
+
+    Solved with ``scipy.linalg.solve_continuous_are``; the closed form
+    ``K_p = sqrt(q_1/r)``, ``K_v = sqrt((q_2 + 2 sqrt(q_1 r))/r)`` is a test.
+    """
+    q, r = weights.matrices()
+    p = solve_continuous_are(_DOUBLE_INTEGRATOR_A, _DOUBLE_INTEGRATOR_B, q, r)
+    k = np.linalg.solve(r, _DOUBLE_INTEGRATOR_B.T @ p)
+    return PDGains(kp=float(k[0, 0]), kv=float(k[0, 1]))
+
+
+class FiniteHorizonGains:
+    """Time-varying LQR gains on [0, t_f] (Riccati differential equation).
+
+    ``-P' = A^T P + P A - P B R^-1 B^T P + Q``, ``P(t_f) = 0``, gains
+    ``[K_p(t), K_v(t)] = R^-1 B^T P(t)``. Integrated backwards once with a
+    tight DOP853 tolerance; :meth:`at` reads its dense output. After t_f the
+    problem says nothing: the gains stay at their final value, K(t_f) = 0.
+
+    Args:
+        weights: The criterion's weights.
+        horizon: t_f [s], > 0.
+    """
+
+    def __init__(self, weights: GainWeights, horizon: float) -> None:
+        horizon = require_finite("horizon", horizon)
+        if horizon <= 0.0:
+            raise InvalidInputError("horizon", horizon, "a time > 0 s")
+        self.weights = weights
+        self.horizon = horizon
+        q1, q2, r = weights.q_position, weights.q_rate, weights.r_input
+
+        def riccati(_, p):  # p = (P11, P12, P22); returns dP/dt
+            p11, p12, p22 = p
+            return [
+                -(q1 - p12 * p12 / r),
+                -(p11 - p12 * p22 / r),
+                -(2.0 * p12 + q2 - p22 * p22 / r),
+            ]
+
+        solution = solve_ivp(
+            riccati,
+            (horizon, 0.0),
+            [0.0, 0.0, 0.0],
+            method="DOP853",
+            rtol=1e-12,
+            atol=1e-12,
+            dense_output=True,
+        )
+        if not solution.success:  # pragma: no cover - smooth, bounded problem
+            raise RuntimeError(f"Riccati integration failed: {solution.message}")
+        self._solution = solution.sol
+
+    def riccati(self, t: float) -> np.ndarray:
+        """P(t), shape (2, 2), for 0 <= t <= t_f."""
+        p11, p12, p22 = self._solution(min(max(t, 0.0), self.horizon))
+        return np.array([[p11, p12], [p12, p22]])
+
+    def at(self, t: float) -> PDGains:
+        """Gains at time t [s] (t >= t_f: the final, zero, gains)."""
+        _, p12, p22 = self._solution(min(max(t, 0.0), self.horizon))
+        r = self.weights.r_input
+        return PDGains(kp=float(p12 / r), kv=float(p22 / r))
+
+    def sample(self, times: Sequence[float]) -> list[PDGains]:
+        """Gains at several times."""
+        return [self.at(t) for t in times]

@@ -1,0 +1,346 @@
+"""Scenario files (TOML): every parameter of a run, the paper's by default.
+
+``examples/paper.toml`` shows and explains every key. A scenario file may
+give any subset; missing keys take the defaults below (the paper's Section 5
+with our documented choices). Unknown keys, wrong types and out-of-range
+values raise :class:`~mobile_pointer.errors.ScenarioError` naming the key and
+the valid range, before anything runs.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from .errors import InvalidInputError, ScenarioError
+from .platform import WheelSpeedProfile, default_wheel_speed_profile
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover
+    import tomli as tomllib
+
+__all__ = [
+    "GAIN_CHOICES",
+    "GAIN_SETS",
+    "Scenario",
+    "load_scenario",
+    "resolve_scenario",
+    "wheel_speed_profile",
+]
+
+#: Gain sets a run can use.
+GAIN_SETS = ("optimal", "riccati", "riccati_finite")
+#: Values of ``simulation.gains`` (and of ``--gains``).
+GAIN_CHOICES = (*GAIN_SETS, "both", "all")
+_DYNAMICS = ("pinocchio", "analytic")
+_DEFAULT_PROFILE = default_wheel_speed_profile()
+
+
+@dataclass(frozen=True)
+class _Key:
+    default: Any
+    valid: str
+    check: Callable[[Any], bool]
+    kind: str = "number"  # number | numbers | text | integer
+
+
+def _numbers(count: int | None, check: Callable[[float], bool] = math.isfinite):
+    def ok(values):
+        return (count is None or len(values) == count) and all(check(v) for v in values)
+
+    return ok
+
+
+def _positive(x: float) -> bool:
+    return math.isfinite(x) and x > 0.0
+
+
+_JOINT_GAIN_KEYS = {
+    "e_max": _Key(0.005, "an admissible error > 0 rad", _positive),
+    "e_rate_max": _Key(0.01, "an admissible error rate > 0 rad/s", _positive),
+    "rate_weight": _Key(1.0, "a weight > 0", _positive),
+    "input_weight": _Key(1.0, "a weight > 0", _positive),
+}
+
+#: The schema: section -> key -> _Key. Values in SI units, angles in radians.
+SCHEMA: dict[str, dict[str, _Key]] = {
+    "target": {
+        "position": _Key(
+            [100.0, 100.0, 10.0],
+            "3 finite numbers (x, y, z) in m",
+            _numbers(3),
+            "numbers",
+        ),
+    },
+    "platform": {
+        "initial_pose": _Key(
+            [0.0, 0.0, 0.0],
+            "3 finite numbers (x [m], y [m], heading [rad])",
+            _numbers(3),
+            "numbers",
+        ),
+        "knot_times": _Key(
+            list(_DEFAULT_PROFILE.times),
+            "increasing times in s, starting at 0",
+            _numbers(None),
+            "numbers",
+        ),
+        "right_wheel_speeds": _Key(
+            list(_DEFAULT_PROFILE.right),
+            "one finite speed in rad/s per knot",
+            _numbers(None),
+            "numbers",
+        ),
+        "left_wheel_speeds": _Key(
+            list(_DEFAULT_PROFILE.left),
+            "one finite speed in rad/s per knot",
+            _numbers(None),
+            "numbers",
+        ),
+    },
+    "arm": {
+        "initial_position": _Key(
+            [0.0, 0.0], "2 finite angles (pan, tilt) in rad", _numbers(2), "numbers"
+        ),
+        "initial_velocity": _Key(
+            [0.0, 0.0], "2 finite rates in rad/s", _numbers(2), "numbers"
+        ),
+        "controller_model": _Key(
+            "pinocchio", f"one of {_DYNAMICS}", lambda v: v in _DYNAMICS, "text"
+        ),
+    },
+    "gains": {
+        "horizon": _Key(1.0, "t_f > 0 s", _positive),
+        "design_initial_error": _Key(
+            [math.pi, math.pi],
+            "2 finite errors in rad, not both zero with a zero rate",
+            _numbers(2),
+            "numbers",
+        ),
+        "design_initial_error_rate": _Key(
+            [0.0, 0.0], "2 finite rates in rad/s", _numbers(2), "numbers"
+        ),
+    },
+    "gains.pan": {
+        **_JOINT_GAIN_KEYS,
+        "position_weight": _Key(3.0, "a weight > 0", _positive),
+    },
+    "gains.tilt": {
+        **_JOINT_GAIN_KEYS,
+        "position_weight": _Key(2.0, "a weight > 0", _positive),
+    },
+    "simulation": {
+        "gains": _Key(
+            "both", f"one of {GAIN_CHOICES}", lambda v: v in GAIN_CHOICES, "text"
+        ),
+        "duration": _Key(
+            10.0,
+            "a duration in s, 0 < duration <= 3600",
+            lambda v: _positive(v) and v <= 3600.0,
+        ),
+        "rtol": _Key(
+            1e-9,
+            "a relative tolerance, 1e-13 <= rtol <= 1e-3",
+            lambda v: 1e-13 <= v <= 1e-3,
+        ),
+        "atol": _Key(
+            1e-11,
+            "an absolute tolerance, 1e-15 <= atol <= 1e-3",
+            lambda v: 1e-15 <= v <= 1e-3,
+        ),
+        "output_rate": _Key(
+            100.0,
+            "a sample rate in Hz, 1 <= rate <= 10000",
+            lambda v: 1.0 <= v <= 10000.0,
+        ),
+    },
+    "animation": {
+        "gains": _Key(
+            "optimal", f"one of {GAIN_SETS}", lambda v: v in GAIN_SETS, "text"
+        ),
+        "frame_rate": _Key(
+            25.0, "frames per second, 1 <= rate <= 60", lambda v: 1.0 <= v <= 60.0
+        ),
+    },
+}
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """A resolved scenario: every key present, every value checked.
+
+    Attributes:
+        values: ``{section: {key: value}}``, sections and keys as in ``SCHEMA``.
+        source: The file it was read from, or None for the defaults.
+    """
+
+    values: Mapping[str, Mapping[str, Any]]
+    source: str | None = None
+
+    def __getitem__(self, dotted: str) -> Any:
+        """Value of ``"section.key"`` (e.g. ``"gains.pan.e_max"``)."""
+        section, key = dotted.rsplit(".", 1)
+        return self.values[section][key]
+
+    def gain_sets(self) -> tuple[str, ...]:
+        """The gain sets to simulate, from ``simulation.gains``."""
+        choice = self["simulation.gains"]
+        return {"both": ("optimal", "riccati"), "all": GAIN_SETS}.get(choice, (choice,))
+
+    def as_dict(self) -> dict[str, Any]:
+        """Nested plain dictionary (JSON-ready), sub-sections nested."""
+        out: dict[str, Any] = {}
+        for section, keys in self.values.items():
+            node = out
+            for part in section.split("."):
+                node = node.setdefault(part, {})
+            node.update(
+                {k: (list(v) if isinstance(v, tuple) else v) for k, v in keys.items()}
+            )
+        return out
+
+
+def _convert(dotted: str, spec: _Key, value: Any) -> Any:
+    given = value
+
+    def fail(detail: str = "") -> ScenarioError:
+        return ScenarioError(dotted, given, spec.valid, detail)
+
+    if spec.kind == "text":
+        if not isinstance(value, str):
+            raise fail("not a string")
+    elif spec.kind == "numbers":
+        if not isinstance(value, list) or not all(
+            isinstance(v, (int, float)) and not isinstance(v, bool) for v in value
+        ):
+            raise fail("not a list of numbers")
+        value = tuple(float(v) for v in value)
+    else:
+        if not isinstance(value, (int, float)) or isinstance(value, bool):
+            raise fail("not a number")
+        value = float(value)
+    if not spec.check(value):
+        raise fail()
+    return value
+
+
+def resolve_scenario(data: Mapping[str, Any], source: str | None = None) -> Scenario:
+    """Check a parsed scenario and fill in every default.
+
+    Args:
+        data: Parsed TOML (nested tables).
+        source: Where it came from, for messages.
+
+    Returns:
+        The resolved scenario.
+
+    Raises:
+        ScenarioError: For an unknown key, a wrong type or a bad value.
+    """
+    values: dict[str, dict[str, Any]] = {s: {} for s in SCHEMA}
+
+    def walk(table: Mapping[str, Any], prefix: str) -> None:
+        for key, value in table.items():
+            dotted = f"{prefix}{key}"
+            if dotted in SCHEMA:
+                if not isinstance(value, Mapping):
+                    raise ScenarioError(
+                        dotted, value, f"a table of keys {sorted(SCHEMA[dotted])}"
+                    )
+                walk(value, dotted + ".")
+                continue
+            section = prefix[:-1]
+            if section not in SCHEMA or key not in SCHEMA[section]:
+                valid = (
+                    sorted(SCHEMA[section])
+                    if section in SCHEMA
+                    else sorted(s for s in SCHEMA if "." not in s)
+                )
+                raise ScenarioError(
+                    dotted, value, f"a known key; valid here: {valid}", "unknown key"
+                )
+            values[section][key] = _convert(dotted, SCHEMA[section][key], value)
+
+    walk(data, "")
+    for section, keys in SCHEMA.items():
+        for key, spec in keys.items():
+            if key not in values[section]:
+                default = spec.default
+                values[section][key] = (
+                    tuple(default) if isinstance(default, list) else default
+                )
+    scenario = Scenario(values, source)
+    _cross_checks(scenario)
+    return scenario
+
+
+def _cross_checks(scenario: Scenario) -> None:
+    """Checks that involve several keys."""
+    times = scenario["platform.knot_times"]
+    for key in ("right_wheel_speeds", "left_wheel_speeds"):
+        speeds = scenario[f"platform.{key}"]
+        if len(speeds) != len(times):
+            raise ScenarioError(
+                f"platform.{key}",
+                list(speeds),
+                f"{len(times)} speeds, one per entry of knot_times",
+            )
+    try:
+        wheel_speed_profile(scenario)
+    except InvalidInputError as exc:  # name the scenario key, not the argument
+        names = {
+            "times": "platform.knot_times",
+            "right": "platform.right_wheel_speeds",
+            "left": "platform.left_wheel_speeds",
+        }
+        key, valid = exc.name, exc.valid
+        for old, new in names.items():
+            key, valid = key.replace(old, new), valid.replace(f"{old}[", f"{new}[")
+        raise ScenarioError(key, exc.value, valid) from None
+    for k, joint in enumerate(("pan", "tilt")):
+        e0 = scenario["gains.design_initial_error"][k]
+        de0 = scenario["gains.design_initial_error_rate"][k]
+        if e0 == 0.0 and de0 == 0.0:
+            raise ScenarioError(
+                f"gains.design_initial_error[{k}]",
+                e0,
+                f"a non-zero {joint} error when its rate is 0 "
+                "(J would vanish for every gain)",
+            )
+
+
+def wheel_speed_profile(scenario: Scenario) -> WheelSpeedProfile:
+    """The platform's wheel-speed profile of a scenario."""
+    return WheelSpeedProfile(
+        scenario["platform.knot_times"],
+        scenario["platform.right_wheel_speeds"],
+        scenario["platform.left_wheel_speeds"],
+    )
+
+
+def load_scenario(path: str | Path | None = None) -> Scenario:
+    """Read and resolve a scenario file; the paper's scenario if None.
+
+    Raises:
+        ScenarioError: If the file is missing, is not valid TOML, or holds a
+            bad key or value.
+    """
+    if path is None:
+        return resolve_scenario({})
+    path = Path(path)
+    try:
+        data = tomllib.loads(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise ScenarioError("--config", str(path), "an existing TOML file") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ScenarioError(
+            "--config", str(path), "a readable UTF-8 file", str(exc)
+        ) from None
+    except tomllib.TOMLDecodeError as exc:
+        raise ScenarioError("--config", str(path), "valid TOML", str(exc)) from None
+    return resolve_scenario(data, str(path))

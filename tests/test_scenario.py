@@ -1,0 +1,107 @@
+"""Scenario files: the paper's defaults, every key documented, bad input named."""
+
+from __future__ import annotations
+
+import math
+import re
+from pathlib import Path
+
+import pytest
+
+import mobile_pointer as mp
+from mobile_pointer.scenario import SCHEMA, load_scenario, resolve_scenario
+
+EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "paper.toml"
+
+
+def test_defaults_are_the_papers_scenario():
+    s = resolve_scenario({})
+    assert s["target.position"] == (100.0, 100.0, 10.0)  # Table 2
+    assert s["gains.horizon"] == 1.0  # t_f
+    assert s["gains.pan.e_max"] == s["gains.tilt.e_max"] == 0.005  # E_max
+    assert (s["gains.pan.position_weight"], s["gains.tilt.position_weight"]) == (3, 2)
+    assert s["arm.initial_position"] == (0.0, 0.0)
+    assert s.gain_sets() == ("optimal", "riccati")
+    profile = mp.default_wheel_speed_profile()
+    assert s["platform.knot_times"] == tuple(profile.times)
+
+
+def test_example_file_shows_every_key_and_equals_the_defaults():
+    text = EXAMPLE.read_text()
+    for section, keys in SCHEMA.items():
+        assert f"[{section}]" in text, section
+        for key in keys:
+            assert re.search(rf"^{key}\s*=", text, re.MULTILINE), f"{section}.{key}"
+    assert load_scenario(EXAMPLE).values == resolve_scenario({}).values
+
+
+def test_partial_file_keeps_other_defaults(tmp_path):
+    path = tmp_path / "s.toml"
+    path.write_text("[target]\nposition = [10, -5, 2.5]\n[simulation]\nduration = 3\n")
+    s = load_scenario(path)
+    assert s["target.position"] == (10.0, -5.0, 2.5)
+    assert s["simulation.duration"] == 3.0
+    assert s["gains.tilt.e_max"] == 0.005
+
+
+@pytest.mark.parametrize(
+    ("toml", "key", "valid"),
+    [
+        ("[target]\npositon = [1, 2, 3]", "target.positon", "unknown key"),
+        ("[targets]\nposition = [1, 2, 3]", "targets", "unknown key"),
+        ("[gains.pan]\nemax = 1", "gains.pan.emax", "e_rate_max"),
+        ("[target]\nposition = [1, 2]", "target.position", "3 finite numbers"),
+        ("[target]\nposition = 'far'", "target.position", "3 finite numbers"),
+        ("[target]\nposition = [1, nan, 3]", "target.position", "3 finite numbers"),
+        ("[simulation]\nduration = inf", "simulation.duration", "0 < duration"),
+        ("[simulation]\nduration = -1", "simulation.duration", "0 < duration"),
+        ("[simulation]\nrtol = 0.5", "simulation.rtol", "rtol <= 1e-3"),
+        ("[simulation]\ngains = 'lqr'", "simulation.gains", "'riccati_finite'"),
+        ("[simulation]\noutput_rate = true", "simulation.output_rate", "not a number"),
+        ("[gains.tilt]\ne_max = 0", "gains.tilt.e_max", "> 0 rad"),
+        ("[gains]\nhorizon = 0", "gains.horizon", "t_f > 0"),
+        ("[arm]\ncontroller_model = 'sympy'", "arm.controller_model", "analytic"),
+        (
+            "[gains]\ndesign_initial_error = [0, 1]",
+            "gains.design_initial_error[0]",
+            "non-zero pan error",
+        ),
+        (
+            "[platform]\nknot_times = [0, 1, 1]\nright_wheel_speeds = [0, 1, 2]\n"
+            "left_wheel_speeds = [0, 1, 2]",
+            "platform.knot_times[2]",
+            "platform.knot_times[1]",
+        ),
+        ("[platform]\nknot_times = [0, 1]", "platform.right_wheel_speeds", "2 speeds"),
+        (
+            "[platform]\nknot_times = [1, 2]\nright_wheel_speeds = [0, 1]\n"
+            "left_wheel_speeds = [0, 1]",
+            "platform.knot_times[0]",
+            "0",
+        ),
+        ("target = 3", "target", "a table"),
+    ],
+)
+def test_bad_values_name_the_key_and_the_valid_range(tmp_path, toml, key, valid):
+    path = tmp_path / "bad.toml"
+    path.write_text(toml)
+    with pytest.raises(mp.ScenarioError) as info:
+        load_scenario(path)
+    assert info.value.name == key
+    assert valid in str(info.value)
+
+
+def test_unreadable_files_are_named(tmp_path):
+    with pytest.raises(mp.ScenarioError, match="missing.toml"):
+        load_scenario(tmp_path / "missing.toml")
+    path = tmp_path / "broken.toml"
+    path.write_text("[target\nposition = 1")
+    with pytest.raises(mp.ScenarioError, match="valid TOML"):
+        load_scenario(path)
+
+
+def test_resolved_scenario_round_trips_through_its_dictionary():
+    s = resolve_scenario({"gains": {"pan": {"e_max": 0.01}}})
+    again = resolve_scenario(s.as_dict())
+    assert again.values == s.values
+    assert math.isclose(again["gains.pan.e_max"], 0.01)
