@@ -50,11 +50,11 @@ def _cmd_check(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
-def _scenario(args: argparse.Namespace):
+def _scenario(args: argparse.Namespace, override_gains: bool = True):
     from .scenario import load_scenario, resolve_scenario
 
     scenario = load_scenario(args.config)
-    if getattr(args, "gains", None):
+    if override_gains and getattr(args, "gains", None):
         data = scenario.as_dict()
         data["simulation"]["gains"] = args.gains
         scenario = resolve_scenario(data, scenario.source)
@@ -70,14 +70,29 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
     from .simulation import PointingSimulation
 
     scenario = _scenario(args)
-    simulation = PointingSimulation(load_robot(args.urdf), scenario)
+    robot = load_robot(args.urdf)
+    simulation = PointingSimulation(robot, scenario)
     runs = {}
     for name in scenario.gain_sets():
         LOG.info("simulating with the %s gains ...", name)
         runs[name] = simulation.run(name)
     document = summary_document(scenario.as_dict(), runs)
+    target = scenario["target.position"]
     e_max = {j: scenario[f"gains.{j}.e_max"] for j in ("pan", "tilt")}
-    writers = [lambda d: save_figures(runs, scenario["target.position"], e_max, d)]
+    shown = runs.get(scenario["animation.gains"], next(iter(runs.values())))
+
+    def write_animation(folder: Path) -> None:
+        from .animation import write_recording
+
+        write_recording(
+            folder / "animation.html",
+            robot,
+            target,
+            shown,
+            scenario["animation.frame_rate"],
+        )
+
+    writers = [lambda d: save_figures(runs, target, e_max, d), write_animation]
     out = Path(args.out)
     written = write_results(out, document, runs, writers)
     for path in written:
@@ -103,6 +118,32 @@ def _simulate_text(document: dict[str, Any], out) -> str:
         else f"Results and figures in {out}/"
     )
     return "\n".join(lines)
+
+
+def _cmd_view(args: argparse.Namespace) -> int:
+    from .live import live_view
+    from .robot import load_robot
+    from .simulation import PointingSimulation
+
+    scenario = _scenario(args, override_gains=False)
+    name = args.gains or scenario["animation.gains"]
+    robot = load_robot(args.urdf)
+    print(f"simulating with the {name} gains ...", file=sys.stderr)
+    run = PointingSimulation(robot, scenario).run(name)
+    return live_view(
+        robot,
+        scenario["target.position"],
+        run,
+        scenario["animation.frame_rate"],
+        port=args.port,
+    )
+
+
+def _port(text: str) -> int:
+    value = _positive_int(text)
+    if not 1024 <= value <= 65535:
+        raise argparse.ArgumentTypeError(f"{value} is not in 1024..65535")
+    return value
 
 
 def _cmd_gains(args: argparse.Namespace) -> int:
@@ -172,6 +213,27 @@ def _parser() -> argparse.ArgumentParser:
         "--json", action="store_true", help="print the summary JSON on stdout"
     )
     simulate.set_defaults(handler=_cmd_simulate)
+
+    from .scenario import GAIN_SETS
+
+    view = sub.add_parser(
+        "view", help="live meshcat view in a browser (server on 127.0.0.1 only)"
+    )
+    view.add_argument("--config", default=None, help="scenario TOML file")
+    view.add_argument(
+        "--gains",
+        choices=GAIN_SETS,
+        default=None,
+        help="gain set to show (default: the scenario's animation.gains)",
+    )
+    view.add_argument(
+        "--port",
+        type=_port,
+        default=7000,
+        help="web port (default 7000; the next free one if taken)",
+    )
+    view.add_argument("--urdf", default=None, help="URDF file (default: the package's)")
+    view.set_defaults(handler=_cmd_view)
 
     gains = sub.add_parser("gains", help="Table 3, computed: optimal and Riccati gains")
     gains.add_argument("--config", default=None, help="scenario TOML file")

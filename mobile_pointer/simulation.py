@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -148,6 +149,8 @@ class Run:
         error_at_tf: ``(pan, tilt)`` errors at exactly t_f [rad].
         rhs_evaluations: Right-hand-side evaluations of the integration.
         wall_time_s: Integration wall time [s].
+        configuration: ``t -> (x, y, heading, pan, tilt)`` at any time of the
+            run, from the integrator's dense output (for animations).
     """
 
     name: str
@@ -157,7 +160,7 @@ class Run:
     error_at_tf: tuple[float, float]
     rhs_evaluations: int
     wall_time_s: float
-    extra: dict[str, Any] = field(default_factory=dict)
+    configuration: Callable[[float], np.ndarray] = field(repr=False, default=None)
 
     def summary(self) -> dict[str, Any]:
         """The run's entry of ``summary.json``."""
@@ -287,6 +290,12 @@ class PointingSimulation:
         columns = self._sample(controller, solution.sol, times)
         horizon = sc["gains.horizon"]
         at_tf = self._evaluate(controller, horizon, solution.sol(horizon))
+        dense = solution.sol
+
+        def configuration(t: float) -> np.ndarray:
+            p, x = self.platform.state(t), dense(t)
+            return np.array([p.x, p.y, p.heading, x[0], x[1]])
+
         return Run(
             name,
             schedule,
@@ -295,6 +304,7 @@ class PointingSimulation:
             (at_tf[4], at_tf[5]),
             int(solution.nfev),
             wall_time,
+            configuration,
         )
 
     def _sample(

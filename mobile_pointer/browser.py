@@ -1,0 +1,184 @@
+"""Look at a meshcat page in headless Chromium (Debian's, never a download).
+
+Used by the browser tests and by ``tools/screenshot.py``. Needs the test
+extra (``pip install -e .[test]``: Playwright for Python) and Debian's
+``chromium`` at ``/usr/bin/chromium``; nothing is downloaded.
+
+The meshcat page exposes a global ``viewer``: its ``scene_tree`` holds the
+objects, ``viewer.animator`` the recording. three.js is y-up, meshcat z-up:
+the viewer rotates its whole scene, so world poses are read relative to
+``viewer.scene``.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
+from pathlib import Path
+
+import numpy as np
+
+__all__ = [
+    "CHROMIUM",
+    "CHROMIUM_ARGS",
+    "Chromium",
+    "MeshcatPage",
+    "chromium",
+    "chromium_missing",
+    "open_page",
+]
+
+CHROMIUM = os.environ.get("MOBILE_POINTER_CHROMIUM", "/usr/bin/chromium")
+CHROMIUM_ARGS = (
+    "--headless",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--enable-unsafe-swiftshader",
+    "--use-angle=swiftshader",
+    "--no-first-run",
+    "--disable-quic",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+)
+
+_JS_FIND = """
+window.__mpNode = (path) => {
+  let node = viewer.scene_tree;
+  for (const part of path.split('/').filter(p => p.length)) {
+    node = node.children[part];
+    if (node === undefined) return null;
+  }
+  return node;
+};
+true;
+"""
+_JS_READY = """
+(paths) => {
+  if (typeof viewer === 'undefined' || !viewer.scene_tree) return false;
+  for (const p of paths) {
+    const node = window.__mpNode(p);
+    if (!node || !node.object) return false;
+  }
+  return true;
+}
+"""
+_JS_SEEK = """
+([t, paths]) => {
+  const animator = viewer.animator;
+  animator.actions.forEach(a => a.play());  // schedule clips of a paused page
+  animator.pause();
+  animator.seek(t);
+  viewer.scene.updateMatrixWorld(true);
+  const inverse = new MeshCat.THREE.Matrix4().copy(viewer.scene.matrixWorld).invert();
+  const out = {};
+  for (const p of paths) {
+    const node = window.__mpNode(p);
+    out[p] = node ? Array.from(inverse.clone().multiply(node.object.matrixWorld)
+                                      .elements) : null;
+  }
+  viewer.render();
+  return out;
+}
+"""
+_JS_TREE = """
+() => {
+  const out = [];
+  const walk = (node, prefix) => {
+    for (const [name, child] of Object.entries(node.children)) {
+      out.push(prefix + '/' + name);
+      walk(child, prefix + '/' + name);
+    }
+  };
+  walk(viewer.scene_tree, '');
+  return out;
+}
+"""
+
+
+def chromium_missing() -> str | None:
+    """Why the browser cannot run here (None if it can)."""
+    if not Path(CHROMIUM).exists():
+        return f"{CHROMIUM} not found: apt-get install chromium"
+    try:
+        import playwright.sync_api  # noqa: F401
+    except ImportError:
+        return "Playwright for Python missing: pip install -e '.[test]'"
+    return None
+
+
+class MeshcatPage:
+    """A loaded meshcat page (wraps a Playwright page)."""
+
+    def __init__(self, page) -> None:
+        self.page = page
+        self.errors: list[str] = []
+        page.on("pageerror", lambda exc: self.errors.append(str(exc)))
+
+    def wait_for(self, paths: Sequence[str], timeout_s: float = 30.0) -> None:
+        """Wait until every node in ``paths`` (``/meshcat/...``) exists."""
+        self.page.wait_for_function(
+            _JS_READY, arg=list(paths), timeout=timeout_s * 1000.0
+        )
+
+    def scene_paths(self) -> list[str]:
+        """Every node path of the scene tree."""
+        return self.page.evaluate(_JS_TREE)
+
+    def seek(self, t: float, paths: Sequence[str]) -> dict[str, np.ndarray | None]:
+        """Seek the recording to t [s]; world poses (4 x 4) of ``paths``."""
+        raw = self.page.evaluate(_JS_SEEK, [float(t), list(paths)])
+        return {
+            p: None if m is None else np.array(m).reshape(4, 4, order="F")
+            for p, m in raw.items()
+        }
+
+    def screenshot(self, path: Path | None = None) -> bytes:
+        """PNG of the page (after a render)."""
+        self.page.evaluate("() => viewer.render()")
+        return self.page.screenshot(path=None if path is None else str(path))
+
+
+class Chromium:
+    """A running headless Chromium (wraps a Playwright browser)."""
+
+    def __init__(self, browser) -> None:
+        self.browser = browser
+
+    @contextmanager
+    def open_page(
+        self, url: str, width: int = 960, height: int = 640
+    ) -> Iterator[MeshcatPage]:
+        """Open ``url`` in a new page; close the page on exit."""
+        page = self.browser.new_page(viewport={"width": width, "height": height})
+        try:
+            page.add_init_script(_JS_FIND)
+            wrapped = MeshcatPage(page)
+            page.goto(url)
+            page.evaluate(_JS_FIND)
+            yield wrapped
+        finally:
+            page.close()
+
+
+@contextmanager
+def chromium() -> Iterator[Chromium]:
+    """Start headless Chromium; stop it on exit."""
+    from playwright.sync_api import sync_playwright
+
+    with sync_playwright() as playwright:
+        browser = playwright.chromium.launch(
+            executable_path=CHROMIUM, args=list(CHROMIUM_ARGS)
+        )
+        try:
+            yield Chromium(browser)
+        finally:
+            browser.close()
+
+
+@contextmanager
+def open_page(url: str, width: int = 960, height: int = 640) -> Iterator[MeshcatPage]:
+    """Start Chromium and open ``url`` (one-off use); close both on exit."""
+    with chromium() as browser, browser.open_page(url, width, height) as page:
+        yield page

@@ -1,0 +1,27 @@
+"""The README's Python quick start runs as written."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import numpy as np
+
+README = Path(__file__).resolve().parents[1] / "README.md"
+
+
+def test_quick_start_runs():
+    blocks = re.findall(r"```python\n(.*?)```", README.read_text(), re.DOTALL)
+    assert blocks
+    namespace: dict = {}
+    exec(compile(blocks[0], "README.md", "exec"), namespace)
+    assert max(abs(e) for e in namespace["run"].error_at_tf) <= 0.005
+    assert namespace["M"].shape == (2, 2) and namespace["h"].shape == (2,)
+    assert np.all(np.isfinite(namespace["h"]))
+
+
+def test_readme_gives_the_two_commands_first():
+    text = README.read_text()
+    first_block = re.search(r"```sh\n(.*?)```", text, re.DOTALL).group(1)
+    commands = [line.split("#")[0].strip() for line in first_block.splitlines()]
+    assert commands == ["make run", "make test"]
