@@ -13,7 +13,8 @@ from pathlib import Path
 import mobile_pointer as mp
 from mobile_pointer.plots import save_figures
 from mobile_pointer.scenario import load_scenario
-from mobile_pointer.simulation import PointingSimulation, gain_report
+from mobile_pointer.scenario_gains import gain_report
+from mobile_pointer.simulation import PointingSimulation
 
 
 def main() -> None:

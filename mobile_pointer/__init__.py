@@ -15,15 +15,11 @@ from .errors import (
     ScenarioError,
 )
 from .plant import PrescribedPlatformPlant
-from .platform import (
-    PlatformState,
-    PlatformTrajectory,
-    WheelSpeedProfile,
-    default_wheel_speed_profile,
-)
+from .platform import PlatformState, PlatformTrajectory
 from .pointing import PointingReference, pointing_reference, wrap_angle
 from .reactions import PlatformReactions, platform_reactions
 from .robot import JointLimits, Robot, RobotParameters, load_robot
+from .wheel_speeds import WheelSpeedProfile, default_wheel_speed_profile
 
 __all__ = [
     "InvalidInputError",

@@ -147,7 +147,7 @@ def _port(text: str) -> int:
 
 
 def _cmd_gains(args: argparse.Namespace) -> int:
-    from .simulation import gain_report
+    from .scenario_gains import gain_report
 
     report = gain_report(_scenario(args))
     _emit(report, args.json, lambda: _gains_text(report))

@@ -12,18 +12,24 @@ shortest way to the target.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Sequence
+from typing import Protocol
 
 import numpy as np
 
 from .gains import FiniteHorizonGains, PDGains
-from .pointing import PointingReference, wrap_angle
+from .pointing import wrap_angle
 
 __all__ = ["ComputedTorqueController", "GainSchedule"]
 
-ArmDynamics = Callable[
-    [np.ndarray, np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]
-]
+
+class ArmDynamics(Protocol):
+    """A model of Eq. 14: ``PinocchioArmDynamics`` or ``AnalyticArmDynamics``."""
+
+    def entries(
+        self, q: np.ndarray, v: np.ndarray, platform_acceleration
+    ) -> tuple[float, float, float, float, float]:
+        """``(M11, M12, M22, h1, h2)``."""
 
 
 class GainSchedule:
@@ -60,9 +66,8 @@ class ComputedTorqueController:
     """Arm torques by computed torque (Eqs. 18, 20).
 
     Args:
-        dynamics: ``(q, v, platform_acceleration) -> (M_M, h_M)``, e.g.
-            ``robot.arm_dynamics_function("pinocchio")``: the controller's
-            model of the arm.
+        dynamics: The controller's model of the arm, e.g.
+            ``robot.arm_dynamics_function("pinocchio")``.
         schedule: The gains.
     """
 
@@ -75,9 +80,9 @@ class ComputedTorqueController:
         t: float,
         q: np.ndarray,
         v: np.ndarray,
-        platform_acceleration: np.ndarray,
-        reference: PointingReference,
-    ) -> tuple[np.ndarray, float, float, float, float]:
+        platform_acceleration,
+        reference: Sequence[float],
+    ) -> tuple[float, float, float, float]:
         """Torques for the current state.
 
         Args:
@@ -85,26 +90,28 @@ class ComputedTorqueController:
             q: ``(x, y, heading, pan, tilt)``.
             v: Its time derivative.
             platform_acceleration: ``(d2x/dt2, d2y/dt2, heading_acc)``.
-            reference: Desired pan/tilt and derivatives (pointing IK).
+            reference: Desired ``(pan, tilt, pan_rate, tilt_rate, pan_acc,
+                tilt_acc)``: a :class:`~mobile_pointer.pointing.PointingReference`
+                or the tuple of :func:`~mobile_pointer.pointing.reference_angles`.
 
         Returns:
-            ``(tau, pan_acc_cmd, tilt_acc_cmd, pan_error, tilt_error)``:
-            ``tau = (tau_pan, tau_tilt)`` [N m], the commanded accelerations
-            v of Eq. 20 [rad/s^2], and the errors e of Eq. 21 [rad].
+            ``(tau_pan, tau_tilt, pan_error, tilt_error)``: torques [N m] and
+            the errors e of Eq. 21 [rad], the pan error wrapped.
         """
+        pan_des, tilt_des, pan_rate_des, tilt_rate_des, pan_acc_des, tilt_acc_des = (
+            reference
+        )
         kp_pan, kv_pan, kp_tilt, kv_tilt = self.schedule.at(t)
-        pan_error = wrap_angle(q[3] - reference.pan)
-        tilt_error = q[4] - reference.tilt
-        pan_cmd = (
-            reference.pan_acc
-            - kv_pan * (v[3] - reference.pan_rate)
-            - kp_pan * pan_error
-        )
+        pan_error = wrap_angle(q[3] - pan_des)
+        tilt_error = q[4] - tilt_des
+        pan_cmd = pan_acc_des - kv_pan * (v[3] - pan_rate_des) - kp_pan * pan_error
         tilt_cmd = (
-            reference.tilt_acc
-            - kv_tilt * (v[4] - reference.tilt_rate)
-            - kp_tilt * tilt_error
+            tilt_acc_des - kv_tilt * (v[4] - tilt_rate_des) - kp_tilt * tilt_error
         )
-        mass, bias = self.dynamics(q, v, platform_acceleration)
-        tau = mass @ np.array([pan_cmd, tilt_cmd]) + bias
-        return tau, pan_cmd, tilt_cmd, pan_error, tilt_error
+        m11, m12, m22, h1, h2 = self.dynamics.entries(q, v, platform_acceleration)
+        return (
+            m11 * pan_cmd + m12 * tilt_cmd + h1,
+            m12 * pan_cmd + m22 * tilt_cmd + h2,
+            pan_error,
+            tilt_error,
+        )

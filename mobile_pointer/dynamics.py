@@ -288,15 +288,38 @@ class PinocchioArmDynamics:
         self._q = np.zeros(model.nq)
         self._a = np.zeros(model.nv)
 
+    def entries(
+        self, q: np.ndarray, v: np.ndarray, platform_acceleration
+    ) -> tuple[float, float, float, float, float]:
+        """``(M11, M12, M22, h1, h2)`` as floats (for hot loops)."""
+        qp = to_pinocchio(q, self._q)
+        a = self._a
+        a[0], a[1], a[2] = (
+            platform_acceleration[0],
+            platform_acceleration[1],
+            (platform_acceleration[2]),
+        )
+        mass = pin.crba(self.model, self.data, qp)  # full symmetric in pin >= 3
+        bias = pin.rnea(self.model, self.data, qp, v, a)
+        return (
+            mass.item(3, 3),
+            mass.item(3, 4),
+            mass.item(4, 4),
+            bias.item(3),
+            bias.item(4),
+        )
+
     def __call__(
         self, q: np.ndarray, v: np.ndarray, platform_acceleration: np.ndarray
     ) -> tuple[np.ndarray, np.ndarray]:
         """Return ``(M_M, h_M)``, shapes (2, 2) and (2,)."""
-        qp = to_pinocchio(q, self._q)
-        self._a[:3] = platform_acceleration
-        mass = pin.crba(self.model, self.data, qp)  # full symmetric in pin >= 3
-        bias = pin.rnea(self.model, self.data, qp, v, self._a)
-        return mass[3:, 3:].copy(), bias[3:].copy()
+        return _matrices(*self.entries(q, v, platform_acceleration))
+
+
+def _matrices(
+    m11: float, m12: float, m22: float, h1: float, h2: float
+) -> tuple[np.ndarray, np.ndarray]:
+    return np.array([[m11, m12], [m12, m22]]), np.array([h1, h2])
 
 
 class AnalyticArmDynamics:
@@ -309,6 +332,25 @@ class AnalyticArmDynamics:
     def __init__(self, params: RobotParameters) -> None:
         self.params = params
 
+    def entries(
+        self, q: np.ndarray, v: np.ndarray, platform_acceleration
+    ) -> tuple[float, float, float, float, float]:
+        """``(M11, M12, M22, h1, h2)`` as floats.
+
+        Raises:
+            NonholonomicConstraintError: If the platform state slides sideways.
+        """
+        terms = hand_derived_terms(
+            self.params, path_state_from_world(q, v, platform_acceleration)
+        )
+        return (
+            terms.m11,
+            terms.m12,
+            terms.m22,
+            sum(terms.h_pan.values()),
+            sum(terms.h_tilt.values()),
+        )
+
     def __call__(
         self, q: np.ndarray, v: np.ndarray, platform_acceleration: np.ndarray
     ) -> tuple[np.ndarray, np.ndarray]:
@@ -317,5 +359,4 @@ class AnalyticArmDynamics:
         Raises:
             NonholonomicConstraintError: If the platform state slides sideways.
         """
-        state = path_state_from_world(q, v, platform_acceleration)
-        return hand_derived_terms(self.params, state).matrices()
+        return _matrices(*self.entries(q, v, platform_acceleration))

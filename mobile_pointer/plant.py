@@ -44,9 +44,9 @@ class PrescribedPlatformPlant:
         self,
         q: np.ndarray,
         v: np.ndarray,
-        platform_acceleration: np.ndarray,
-        arm_torque: np.ndarray,
-    ) -> np.ndarray:
+        platform_acceleration,
+        arm_torque,
+    ) -> tuple[float, float]:
         """Pan and tilt accelerations under the given arm torques.
 
         Args:
@@ -62,8 +62,23 @@ class PrescribedPlatformPlant:
         # The dynamics do not depend on x, y; Pinocchio's M^-1 recursion works
         # in world axes and loses digits far from the origin (1e-10 at 100 m).
         qp[0] = qp[1] = 0.0
-        self._tau[3:] = arm_torque
-        a_free = pin.aba(self.model, self.data, qp, v, self._tau)
-        inverse = pin.computeMinverse(self.model, self.data, qp)
-        force = np.linalg.solve(inverse[:3, :3], platform_acceleration - a_free[:3])
-        return a_free[3:] + inverse[3:, :3] @ force
+        tau = self._tau
+        tau[3], tau[4] = arm_torque[0], arm_torque[1]
+        free = pin.aba(self.model, self.data, qp, v, tau).tolist()
+        inverse = pin.computeMinverse(self.model, self.data, qp).tolist()
+        # Solve the symmetric 3 x 3 system M^-1[p, p] f = a_p - a_free[p]
+        # (Cramer's rule: small, well conditioned at the origin).
+        (a, b, c), (_, d, e), (_, _, f) = (row[:3] for row in inverse[:3])
+        r0 = platform_acceleration[0] - free[0]
+        r1 = platform_acceleration[1] - free[1]
+        r2 = platform_acceleration[2] - free[2]
+        co0, co1, co2 = d * f - e * e, c * e - b * f, b * e - c * d
+        det = a * co0 + b * co1 + c * co2
+        f0 = (r0 * co0 + r1 * co1 + r2 * co2) / det
+        f1 = (r0 * co1 + r1 * (a * f - c * c) + r2 * (b * c - a * e)) / det
+        f2 = (r0 * co2 + r1 * (b * c - a * e) + r2 * (a * d - b * b)) / det
+        pan, tilt = inverse[3], inverse[4]
+        return (
+            free[3] + pan[0] * f0 + pan[1] * f1 + pan[2] * f2,
+            free[4] + tilt[0] * f0 + tilt[1] * f1 + tilt[2] * f2,
+        )

@@ -12,11 +12,12 @@ The world position follows from dx/dt = speed cos(heading), dy/dt = speed
 sin(heading): the platform never slides sideways, so the non-holonomic
 constraint holds by construction.
 
-Wheel speeds are given at knots and blended between knots by the quintic
-smoothstep 6u^5 - 15u^4 + 10u^3, whose first and second derivatives vanish at
-both ends: speeds are C^2, so positions are C^3 and accelerations exist
-everywhere. After the last knot the speeds stay constant (a straight line or
-a circular arc, which have closed forms).
+Wheel speeds come from a :class:`~mobile_pointer.wheel_speeds.WheelSpeedProfile`
+(C^2 in time). Heading and path length are exact; x and y are integrated
+once, by 10-point Gauss quadrature between nodes 0.02 s apart, and read
+between nodes by quintic Hermite interpolation of (position, velocity,
+acceleration), accurate to ~1e-13 m. After the last knot the speeds are
+constant and the path is a straight line or a circular arc, in closed form.
 """
 
 from __future__ import annotations
@@ -24,19 +25,14 @@ from __future__ import annotations
 import bisect
 import itertools
 import math
-from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
 from .errors import InvalidInputError, require_finite
+from .wheel_speeds import WheelSpeedProfile
 
-__all__ = [
-    "PlatformState",
-    "PlatformTrajectory",
-    "WheelSpeedProfile",
-    "default_wheel_speed_profile",
-]
+__all__ = ["PlatformState", "PlatformTrajectory"]
 
 _NODE_SPACING = 0.02  # [s] Hermite nodes for x(t), y(t); error ~ 1e-14 m
 _GAUSS_NODES, _GAUSS_WEIGHTS = (
@@ -83,113 +79,6 @@ class PlatformState:
             self.acceleration * c - centripetal * s,
             self.acceleration * s + centripetal * c,
         )
-
-
-class WheelSpeedProfile:
-    """Right/left wheel angular speeds, smoothly blended between knots.
-
-    Args:
-        times: Knot times [s], strictly increasing, the first one 0.
-        right: Right-wheel angular speed at each knot [rad/s].
-        left: Left-wheel angular speed at each knot [rad/s].
-
-    Raises:
-        InvalidInputError: Naming the first bad value.
-    """
-
-    def __init__(
-        self, times: Sequence[float], right: Sequence[float], left: Sequence[float]
-    ) -> None:
-        if not (len(times) == len(right) == len(left)) or len(times) < 1:
-            raise InvalidInputError(
-                "wheel speed knots",
-                (len(times), len(right), len(left)),
-                "as many right and left speeds as times, at least one",
-            )
-        self.times = [require_finite(f"times[{i}]", t) for i, t in enumerate(times)]
-        self.right = [require_finite(f"right[{i}]", w) for i, w in enumerate(right)]
-        self.left = [require_finite(f"left[{i}]", w) for i, w in enumerate(left)]
-        if self.times[0] != 0.0:
-            raise InvalidInputError(
-                "times[0]", self.times[0], "0 (profiles start at t = 0)"
-            )
-        for i in range(1, len(self.times)):
-            if self.times[i] <= self.times[i - 1]:
-                raise InvalidInputError(
-                    f"times[{i}]",
-                    self.times[i],
-                    f"> times[{i - 1}] = {self.times[i - 1]}",
-                )
-        # Angle turned by each wheel up to each knot [rad] (mean speed times
-        # duration: the smoothstep averages to 1/2 over a segment).
-        self._angle_at_knot = [(0.0, 0.0)]
-        for i in range(1, len(self.times)):
-            dt = self.times[i] - self.times[i - 1]
-            r0, l0 = self._angle_at_knot[-1]
-            self._angle_at_knot.append(
-                (
-                    r0 + 0.5 * dt * (self.right[i - 1] + self.right[i]),
-                    l0 + 0.5 * dt * (self.left[i - 1] + self.left[i]),
-                )
-            )
-
-    @property
-    def end_time(self) -> float:
-        """Time of the last knot [s]; speeds are constant afterwards."""
-        return self.times[-1]
-
-    def evaluate(self, t: float) -> tuple[tuple[float, float], ...]:
-        """Wheel angles, speeds and accelerations at time t.
-
-        Args:
-            t: Time [s], t >= 0.
-
-        Returns:
-            ``((angle_r, angle_l), (speed_r, speed_l), (accel_r, accel_l))`` in
-            [rad], [rad/s], [rad/s^2]; angles are zero at t = 0.
-        """
-        i = bisect.bisect_right(self.times, t) - 1
-        if i >= len(self.times) - 1:  # after the last knot: constant speeds
-            tau = t - self.times[-1]
-            r0, l0 = self._angle_at_knot[-1]
-            wr, wl = self.right[-1], self.left[-1]
-            return (r0 + wr * tau, l0 + wl * tau), (wr, wl), (0.0, 0.0)
-        t0, t1 = self.times[i], self.times[i + 1]
-        dt = t1 - t0
-        u = (t - t0) / dt
-        u2 = u * u
-        u3 = u2 * u
-        step = u3 * (10.0 + u * (-15.0 + 6.0 * u))  # S(u)
-        step_rate = 30.0 * u2 * (1.0 - u) ** 2 / dt  # dS/dt
-        step_integral = dt * u3 * u * (2.5 + u * (-3.0 + u))  # int_0^t S dt
-        r0, l0 = self._angle_at_knot[i]
-        dr = self.right[i + 1] - self.right[i]
-        dl = self.left[i + 1] - self.left[i]
-        elapsed = t - t0
-        return (
-            (
-                r0 + self.right[i] * elapsed + dr * step_integral,
-                l0 + self.left[i] * elapsed + dl * step_integral,
-            ),
-            (self.right[i] + dr * step, self.left[i] + dl * step),
-            (dr * step_rate, dl * step_rate),
-        )
-
-
-def default_wheel_speed_profile() -> WheelSpeedProfile:
-    """The default platform path (stands in for the paper's Fig. 4).
-
-    Starts at rest, accelerates straight ahead to 1 m/s (10 rad/s wheels),
-    turns left, then right, and drives on straight. The values are wheel
-    speeds [rad/s]; with R_w = 0.1 m and b = 0.3 m the turns have a 1 m
-    radius at 1 m/s. Its peak accelerations are printed by
-    ``examples/kinematics_demo.py`` and listed in the README.
-    """
-    return WheelSpeedProfile(
-        times=[0.0, 2.0, 3.0, 4.0, 5.5, 6.5, 8.0, 9.0],
-        right=[0.0, 10.0, 10.0, 11.5, 11.5, 8.5, 8.5, 10.0],
-        left=[0.0, 10.0, 10.0, 8.5, 8.5, 11.5, 11.5, 10.0],
-    )
 
 
 class PlatformTrajectory:
@@ -262,9 +151,20 @@ class PlatformTrajectory:
         t = require_finite("t", t)
         if t < 0.0:
             raise InvalidInputError("t", t, "a time >= 0 s")
+        return PlatformState(t, *self.kinematics(t))
+
+    def kinematics(self, t: float) -> tuple[float, ...]:
+        """:meth:`state` as a plain tuple, without input checks (hot loops).
+
+        Args:
+            t: Time [s], t >= 0 (not checked).
+
+        Returns:
+            ``(x, y, heading, speed, yaw_rate, acceleration, yaw_acceleration)``.
+        """
         _, heading, speed, yaw_rate, acc, yaw_acc = self.path_coordinates(t)
         x, y = self._position(t, heading, speed, yaw_rate)
-        return PlatformState(t, x, y, heading, speed, yaw_rate, acc, yaw_acc)
+        return x, y, heading, speed, yaw_rate, acc, yaw_acc
 
     def _world_derivatives(self, t: float) -> tuple[float, ...]:
         _, heading, speed, yaw_rate, acc, _ = self.path_coordinates(t)
@@ -315,24 +215,25 @@ class PlatformTrajectory:
             )
         k = bisect.bisect_right(nodes, t) - 1
         h = nodes[k + 1] - nodes[k]
-        u = (t - nodes[k]) / h
+        b0, b1, b2, b3, b4, b5 = _quintic_hermite_basis(h, (t - nodes[k]) / h)
+        (x0, vx0, ax0), (x1, vx1, ax1) = self._node_x[k], self._node_x[k + 1]
+        (y0, vy0, ay0), (y1, vy1, ay1) = self._node_y[k], self._node_y[k + 1]
         return (
-            _quintic_hermite(self._node_x[k], self._node_x[k + 1], h, u),
-            _quintic_hermite(self._node_y[k], self._node_y[k + 1], h, u),
+            b0 * x0 + b1 * vx0 + b2 * ax0 + b3 * x1 + b4 * vx1 + b5 * ax1,
+            b0 * y0 + b1 * vy0 + b2 * ay0 + b3 * y1 + b4 * vy1 + b5 * ay1,
         )
 
 
-def _quintic_hermite(p0: tuple, p1: tuple, h: float, u: float) -> float:
-    """Quintic Hermite interpolation of (value, rate, acceleration) pairs."""
-    f0, d0, a0 = p0
-    f1, d1, a1 = p1
-    d0, d1, a0, a1 = d0 * h, d1 * h, a0 * h * h, a1 * h * h
+def _quintic_hermite_basis(h: float, u: float) -> tuple[float, ...]:
+    """Weights of (f0, f0', f0'', f1, f1', f1'') on an interval of length h."""
     u2 = u * u
     u3 = u2 * u
     h0 = 1.0 - u3 * (10.0 - 15.0 * u + 6.0 * u2)
-    h1 = u * (1.0 - u2 * (6.0 - 8.0 * u + 3.0 * u2))
-    h2 = 0.5 * u2 * (1.0 - u * (3.0 - 3.0 * u + u2))
-    h3 = 1.0 - h0
-    h4 = u3 * (-4.0 + 7.0 * u - 3.0 * u2)
-    h5 = 0.5 * u3 * (1.0 - 2.0 * u + u2)
-    return f0 * h0 + d0 * h1 + a0 * h2 + f1 * h3 + d1 * h4 + a1 * h5
+    return (
+        h0,
+        h * u * (1.0 - u2 * (6.0 - 8.0 * u + 3.0 * u2)),
+        h * h * 0.5 * u2 * (1.0 - u * (3.0 - 3.0 * u + u2)),
+        1.0 - h0,
+        h * u3 * (-4.0 + 7.0 * u - 3.0 * u2),
+        h * h * 0.5 * u3 * (1.0 - 2.0 * u + u2),
+    )

@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
+from typing import NamedTuple
 
 from .errors import InvalidInputError, PointingSingularityError, require_finite
 from .platform import PlatformState
@@ -27,6 +27,7 @@ from .platform import PlatformState
 __all__ = [
     "PointingReference",
     "pointing_reference",
+    "reference_angles",
     "wrap_angle",
 ]
 
@@ -34,8 +35,7 @@ __all__ = [
 MIN_HORIZONTAL_DISTANCE = 1e-6
 
 
-@dataclass(frozen=True)
-class PointingReference:
+class PointingReference(NamedTuple):
     """Desired arm joint trajectory at one instant (q_M^des and derivatives).
 
     Attributes:
@@ -95,9 +95,6 @@ def pointing_reference(
         for i, v in enumerate(target_in_world)
     )
     h = require_finite("pivot_height", pivot_height)
-    heading = platform.heading
-    c, s = math.cos(heading), math.sin(heading)
-    speed, yaw_rate, acc = platform.speed, platform.yaw_rate, platform.acceleration
     for name in (
         "x",
         "y",
@@ -108,10 +105,52 @@ def pointing_reference(
         "yaw_acceleration",
     ):
         require_finite(f"platform.{name}", getattr(platform, name))
+    p = platform
+    return PointingReference(
+        *reference_angles(
+            tx,
+            ty,
+            tz,
+            h,
+            p.x,
+            p.y,
+            p.heading,
+            p.speed,
+            p.yaw_rate,
+            p.acceleration,
+            p.yaw_acceleration,
+        )
+    )
 
+
+def reference_angles(
+    tx: float,
+    ty: float,
+    tz: float,
+    pivot_height: float,
+    x: float,
+    y: float,
+    heading: float,
+    speed: float,
+    yaw_rate: float,
+    acc: float,
+    yaw_acc: float,
+) -> tuple[float, float, float, float, float, float]:
+    """:func:`pointing_reference` on plain floats, for hot loops.
+
+    Inputs are not checked for finiteness (the caller did); the singularity
+    on the pan axis still raises.
+
+    Returns:
+        ``(pan, tilt, pan_rate, tilt_rate, pan_acc, tilt_acc)``.
+
+    Raises:
+        PointingSingularityError: If the target is on the pan axis.
+    """
+    c, s = math.cos(heading), math.sin(heading)
     # Target relative to the pivot, and its derivatives (the target is fixed,
     # so they are minus the platform's world velocity and acceleration).
-    dx, dy, dz = tx - platform.x, ty - platform.y, tz - h
+    dx, dy, dz = tx - x, ty - y, tz - pivot_height
     vx, vy = -speed * c, -speed * s
     centripetal = speed * yaw_rate
     ax, ay = -(acc * c - centripetal * s), -(acc * s + centripetal * c)
@@ -124,7 +163,7 @@ def pointing_reference(
             (tx, ty, tz),
             f"a point off the pan axis (horizontal distance >= "
             f"{MIN_HORIZONTAL_DISTANCE} m from the pivot at "
-            f"({platform.x}, {platform.y}, {h}))",
+            f"({x}, {y}, {pivot_height}))",
             f"horizontal distance {rho:.3g} m: pan is undefined",
         )
 
@@ -143,11 +182,11 @@ def pointing_reference(
         dist2 * dist2
     )
 
-    return PointingReference(
-        pan=wrap_angle(math.atan2(dy, dx) - heading),
-        tilt=math.atan2(dz, rho),
-        pan_rate=phi_rate - yaw_rate,
-        tilt_rate=tilt_rate,
-        pan_acc=phi_acc - platform.yaw_acceleration,
-        tilt_acc=tilt_acc,
+    return (
+        wrap_angle(math.atan2(dy, dx) - heading),
+        math.atan2(dz, rho),
+        phi_rate - yaw_rate,
+        tilt_rate,
+        phi_acc - yaw_acc,
+        tilt_acc,
     )

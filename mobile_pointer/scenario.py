@@ -17,7 +17,7 @@ from pathlib import Path
 from typing import Any
 
 from .errors import InvalidInputError, ScenarioError
-from .platform import WheelSpeedProfile, default_wheel_speed_profile
+from .wheel_speeds import WheelSpeedProfile, default_wheel_speed_profile
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -144,12 +144,12 @@ SCHEMA: dict[str, dict[str, _Key]] = {
             lambda v: _positive(v) and v <= 3600.0,
         ),
         "rtol": _Key(
-            1e-9,
+            1e-7,
             "a relative tolerance, 1e-13 <= rtol <= 1e-3",
             lambda v: 1e-13 <= v <= 1e-3,
         ),
         "atol": _Key(
-            1e-11,
+            1e-9,
             "an absolute tolerance, 1e-15 <= atol <= 1e-3",
             lambda v: 1e-15 <= v <= 1e-3,
         ),

@@ -1,12 +1,9 @@
 """Closed-loop simulation: prescribed platform, computed-torque arm (Section 5).
 
-State ``x = (pan, tilt, pan_rate, tilt_rate)``. At each right-hand-side call
-the platform trajectory gives the platform's pose, velocity and acceleration;
-the pointing IK gives the desired arm trajectory; the controller (its own
-model: CRBA/RNEA or the hand-derived one) gives the torques; and the plant
-(Pinocchio ABA on a separate model object) gives the arm accelerations.
-Integrated by Dormand-Prince 5(4) (``solve_ivp(method="RK45")``) and sampled
-on a uniform grid from the dense output.
+State ``(pan, tilt, pan_rate, tilt_rate)``, integrated by Dormand-Prince 5(4)
+(``solve_ivp(method="RK45")``) with :class:`~mobile_pointer.closed_loop.ClosedLoop`
+as right-hand side, then sampled on a uniform grid from the dense output.
+Each run records its right-hand-side evaluations and integration wall time.
 """
 
 from __future__ import annotations
@@ -20,21 +17,17 @@ from typing import Any
 import numpy as np
 from scipy.integrate import solve_ivp
 
+from .closed_loop import SAMPLE_FIELDS, ClosedLoop
 from .control import ComputedTorqueController, GainSchedule
 from .errors import PointingSingularityError, ScenarioError
-from .gains import (
-    FiniteHorizonGains,
-    GainWeights,
-    critically_damped_gains,
-    riccati_gains,
-)
 from .plant import PrescribedPlatformPlant
 from .platform import PlatformTrajectory
 from .pointing import pointing_reference
 from .robot import Robot
-from .scenario import GAIN_SETS, Scenario, wheel_speed_profile
+from .scenario import Scenario, wheel_speed_profile
+from .scenario_gains import design_gains
 
-__all__ = ["CSV_COLUMNS", "PointingSimulation", "Run", "design_gains", "gain_report"]
+__all__ = ["CSV_COLUMNS", "PointingSimulation", "Run"]
 
 #: Trajectory CSV columns, in order (SI units, radians).
 CSV_COLUMNS = (
@@ -62,79 +55,6 @@ CSV_COLUMNS = (
     "tilt_acc",
 )
 _JOINTS = ("pan", "tilt")
-
-
-def _weights(scenario: Scenario, joint: str) -> GainWeights:
-    section = f"gains.{joint}"
-    return GainWeights.from_tolerances(
-        scenario[f"{section}.e_max"],
-        scenario[f"{section}.e_rate_max"],
-        scenario[f"{section}.position_weight"],
-        scenario[f"{section}.rate_weight"],
-        scenario[f"{section}.input_weight"],
-    )
-
-
-def design_gains(scenario: Scenario, name: str) -> GainSchedule:
-    """The gain set ``name`` (one of ``GAIN_SETS``) for a scenario."""
-    horizon = scenario["gains.horizon"]
-    per_joint = []
-    for k, joint in enumerate(_JOINTS):
-        weights = _weights(scenario, joint)
-        if name == "optimal":
-            per_joint.append(
-                critically_damped_gains(
-                    weights,
-                    horizon,
-                    scenario["gains.design_initial_error"][k],
-                    scenario["gains.design_initial_error_rate"][k],
-                )
-            )
-        elif name == "riccati":
-            per_joint.append(riccati_gains(weights))
-        else:
-            per_joint.append(FiniteHorizonGains(weights, horizon))
-    return GainSchedule(*per_joint)
-
-
-def gain_report(scenario: Scenario) -> dict[str, Any]:
-    """Table 3, computed: all gain sets and the assumptions behind them."""
-    horizon = scenario["gains.horizon"]
-    report: dict[str, Any] = {}
-    for name in GAIN_SETS:
-        schedule = design_gains(scenario, name)
-        if name == "riccati_finite":
-            times = [horizon * k / 10 for k in range(11)]
-            report[name] = {
-                "times": times,
-                **{
-                    joint: {
-                        "kp": [g.kp for g in gains.sample(times)],
-                        "kv": [g.kv for g in gains.sample(times)],
-                    }
-                    for joint, gains in zip(
-                        _JOINTS, (schedule.pan, schedule.tilt), strict=True
-                    )
-                },
-            }
-        else:
-            report[name] = {
-                joint: {"kp": g.kp, "kv": g.kv}
-                for joint, g in zip(_JOINTS, (schedule.pan, schedule.tilt), strict=True)
-            }
-    assumptions: dict[str, Any] = {"horizon": horizon}
-    for k, joint in enumerate(_JOINTS):
-        q, r = _weights(scenario, joint).matrices()
-        assumptions[joint] = {
-            "e_max": scenario[f"gains.{joint}.e_max"],
-            "e_rate_max": scenario[f"gains.{joint}.e_rate_max"],
-            "design_initial_error": scenario["gains.design_initial_error"][k],
-            "design_initial_error_rate": scenario["gains.design_initial_error_rate"][k],
-            "Q": q.tolist(),
-            "R": r.tolist(),
-        }
-    report["assumptions"] = assumptions
-    return report
 
 
 @dataclass
@@ -237,103 +157,77 @@ class PointingSimulation:
                 str(exc),
             ) from None
 
-    def _evaluate(
-        self, controller: ComputedTorqueController, t: float, x: np.ndarray
-    ) -> tuple[Any, ...]:
-        """Everything at (t, x): platform, reference, torques, accelerations."""
-        p = self.platform.state(t)
+    def run(self, name: str) -> Run:
+        """Simulate with gain set ``name`` (one of ``GAIN_SETS``).
+
+        Raises:
+            ScenarioError: If the pan axis passes through the target during
+                the run (pan undefined).
+        """
+        sc = self.scenario
+        schedule = design_gains(sc, name)
+        loop = ClosedLoop(
+            self.platform,
+            self.target,
+            self.pivot_height,
+            ComputedTorqueController(self.controller_dynamics, schedule),
+            self.plant,
+        )
+        duration = sc["simulation.duration"]
+        x0 = [*sc["arm.initial_position"], *sc["arm.initial_velocity"]]
+        start = time.perf_counter()
         try:
-            ref = pointing_reference(self.target, p, self.pivot_height)
+            solution = solve_ivp(
+                loop.rhs,
+                (0.0, duration),
+                x0,
+                method="RK45",
+                rtol=sc["simulation.rtol"],
+                atol=sc["simulation.atol"],
+                dense_output=True,
+            )
         except PointingSingularityError as exc:
             raise ScenarioError(
                 "target.position",
                 list(self.target),
                 "a target the pan axis never passes through",
-                f"at t = {t:.6g} s: {exc}",
+                f"at t = {loop.last_time:.6g} s: {exc}",
             ) from None
-        vx, vy = p.velocity_in_world
-        ax, ay = p.acceleration_in_world
-        q = np.array([p.x, p.y, p.heading, x[0], x[1]])
-        v = np.array([vx, vy, p.yaw_rate, x[2], x[3]])
-        a_plat = np.array([ax, ay, p.yaw_acceleration])
-        tau, _, _, pan_error, tilt_error = controller.command(t, q, v, a_plat, ref)
-        acc = self.plant.arm_acceleration(q, v, a_plat, tau)
-        return p, ref, tau, acc, pan_error, tilt_error
-
-    def run(self, name: str) -> Run:
-        """Simulate with gain set ``name`` (one of ``GAIN_SETS``)."""
-        sc = self.scenario
-        schedule = design_gains(sc, name)
-        controller = ComputedTorqueController(self.controller_dynamics, schedule)
-
-        def rhs(t: float, x: np.ndarray) -> list[float]:
-            acc = self._evaluate(controller, t, x)[3]
-            return [x[2], x[3], acc[0], acc[1]]
-
-        duration = sc["simulation.duration"]
-        x0 = [*sc["arm.initial_position"], *sc["arm.initial_velocity"]]
-        start = time.perf_counter()
-        solution = solve_ivp(
-            rhs,
-            (0.0, duration),
-            x0,
-            method="RK45",
-            rtol=sc["simulation.rtol"],
-            atol=sc["simulation.atol"],
-            dense_output=True,
-        )
         wall_time = time.perf_counter() - start
         if not solution.success:
             raise RuntimeError(f"integration failed ({name}): {solution.message}")
-        count = math.floor(duration * sc["simulation.output_rate"] + 1e-9) + 1
-        times = np.linspace(0.0, (count - 1) / sc["simulation.output_rate"], count)
-        columns = self._sample(controller, solution.sol, times)
-        horizon = sc["gains.horizon"]
-        at_tf = self._evaluate(controller, horizon, solution.sol(horizon))
         dense = solution.sol
+        rate = sc["simulation.output_rate"]
+        count = math.floor(duration * rate + 1e-9) + 1
+        times = np.linspace(0.0, (count - 1) / rate, count)
+        states = dense(times)
+        rows = [loop.sample(t, *states[:, k]) for k, t in enumerate(times)]
+        table = np.array(rows, dtype=float)
+        columns = {name: table[:, k] for k, name in enumerate(SAMPLE_FIELDS)}
+        columns.update(
+            t=times,
+            pan=states[0],
+            tilt=states[1],
+            pan_rate=states[2],
+            tilt_rate=states[3],
+        )
+        horizon = sc["gains.horizon"]
+        at_tf = dict(
+            zip(SAMPLE_FIELDS, loop.sample(horizon, *dense(horizon)), strict=True)
+        )
 
         def configuration(t: float) -> np.ndarray:
-            p, x = self.platform.state(t), dense(t)
-            return np.array([p.x, p.y, p.heading, x[0], x[1]])
+            x, y, heading, *_ = self.platform.kinematics(t)
+            pan, tilt, _, _ = dense(t)
+            return np.array([x, y, heading, pan, tilt])
 
         return Run(
             name,
             schedule,
-            columns,
+            {k: columns[k] for k in CSV_COLUMNS},
             horizon,
-            (at_tf[4], at_tf[5]),
+            (at_tf["pan_error"], at_tf["tilt_error"]),
             int(solution.nfev),
             wall_time,
             configuration,
         )
-
-    def _sample(
-        self, controller: ComputedTorqueController, dense, times: np.ndarray
-    ) -> dict[str, np.ndarray]:
-        rows = []
-        for t in times:
-            x = dense(t)
-            p, ref, tau, acc, pan_error, tilt_error = self._evaluate(controller, t, x)
-            rows.append(
-                (
-                    t,
-                    p.x,
-                    p.y,
-                    p.heading,
-                    p.speed,
-                    p.yaw_rate,
-                    *x,
-                    ref.pan,
-                    ref.tilt,
-                    ref.pan_rate,
-                    ref.tilt_rate,
-                    ref.pan_acc,
-                    ref.tilt_acc,
-                    *tau,
-                    pan_error,
-                    tilt_error,
-                    *acc,
-                )
-            )
-        table = np.array(rows, dtype=float)
-        return {name: table[:, k] for k, name in enumerate(CSV_COLUMNS)}

@@ -9,7 +9,8 @@ import pytest
 
 import mobile_pointer as mp
 from mobile_pointer.scenario import resolve_scenario
-from mobile_pointer.simulation import PointingSimulation, design_gains
+from mobile_pointer.scenario_gains import design_gains
+from mobile_pointer.simulation import PointingSimulation
 
 
 @pytest.fixture(scope="module")

@@ -1,0 +1,125 @@
+"""Wheel-speed profiles: how someone else drives the platform.
+
+Right and left wheel angular speeds are given at knots and blended between
+knots by the quintic smoothstep S(u) = 6u^5 - 15u^4 + 10u^3, whose first and
+second derivatives vanish at both ends: speeds are C^2, so the platform's
+positions are C^3 and its accelerations exist everywhere. After the last
+knot the speeds stay constant. Wheel angles, speeds and accelerations are
+exact polynomials (S integrates to u^6 - 3u^5 + 5u^4/2).
+"""
+
+from __future__ import annotations
+
+import bisect
+from collections.abc import Sequence
+
+from .errors import InvalidInputError, require_finite
+
+__all__ = ["WheelSpeedProfile", "default_wheel_speed_profile"]
+
+
+class WheelSpeedProfile:
+    """Right/left wheel angular speeds, smoothly blended between knots.
+
+    Args:
+        times: Knot times [s], strictly increasing, the first one 0.
+        right: Right-wheel angular speed at each knot [rad/s].
+        left: Left-wheel angular speed at each knot [rad/s].
+
+    Raises:
+        InvalidInputError: Naming the first bad value.
+    """
+
+    def __init__(
+        self, times: Sequence[float], right: Sequence[float], left: Sequence[float]
+    ) -> None:
+        if not (len(times) == len(right) == len(left)) or len(times) < 1:
+            raise InvalidInputError(
+                "wheel speed knots",
+                (len(times), len(right), len(left)),
+                "as many right and left speeds as times, at least one",
+            )
+        self.times = [require_finite(f"times[{i}]", t) for i, t in enumerate(times)]
+        self.right = [require_finite(f"right[{i}]", w) for i, w in enumerate(right)]
+        self.left = [require_finite(f"left[{i}]", w) for i, w in enumerate(left)]
+        if self.times[0] != 0.0:
+            raise InvalidInputError(
+                "times[0]", self.times[0], "0 (profiles start at t = 0)"
+            )
+        for i in range(1, len(self.times)):
+            if self.times[i] <= self.times[i - 1]:
+                raise InvalidInputError(
+                    f"times[{i}]",
+                    self.times[i],
+                    f"> times[{i - 1}] = {self.times[i - 1]}",
+                )
+        # Angle turned by each wheel up to each knot [rad] (mean speed times
+        # duration: the smoothstep averages to 1/2 over a segment).
+        self._angle_at_knot = [(0.0, 0.0)]
+        for i in range(1, len(self.times)):
+            dt = self.times[i] - self.times[i - 1]
+            r0, l0 = self._angle_at_knot[-1]
+            self._angle_at_knot.append(
+                (
+                    r0 + 0.5 * dt * (self.right[i - 1] + self.right[i]),
+                    l0 + 0.5 * dt * (self.left[i - 1] + self.left[i]),
+                )
+            )
+
+    @property
+    def end_time(self) -> float:
+        """Time of the last knot [s]; speeds are constant afterwards."""
+        return self.times[-1]
+
+    def evaluate(self, t: float) -> tuple[tuple[float, float], ...]:
+        """Wheel angles, speeds and accelerations at time t.
+
+        Args:
+            t: Time [s], t >= 0.
+
+        Returns:
+            ``((angle_r, angle_l), (speed_r, speed_l), (accel_r, accel_l))`` in
+            [rad], [rad/s], [rad/s^2]; angles are zero at t = 0.
+        """
+        i = bisect.bisect_right(self.times, t) - 1
+        if i >= len(self.times) - 1:  # after the last knot: constant speeds
+            tau = t - self.times[-1]
+            r0, l0 = self._angle_at_knot[-1]
+            wr, wl = self.right[-1], self.left[-1]
+            return (r0 + wr * tau, l0 + wl * tau), (wr, wl), (0.0, 0.0)
+        t0, t1 = self.times[i], self.times[i + 1]
+        dt = t1 - t0
+        u = (t - t0) / dt
+        u2 = u * u
+        u3 = u2 * u
+        step = u3 * (10.0 + u * (-15.0 + 6.0 * u))  # S(u)
+        step_rate = 30.0 * u2 * (1.0 - u) ** 2 / dt  # dS/dt
+        step_integral = dt * u3 * u * (2.5 + u * (-3.0 + u))  # int_0^t S dt
+        r0, l0 = self._angle_at_knot[i]
+        dr = self.right[i + 1] - self.right[i]
+        dl = self.left[i + 1] - self.left[i]
+        elapsed = t - t0
+        return (
+            (
+                r0 + self.right[i] * elapsed + dr * step_integral,
+                l0 + self.left[i] * elapsed + dl * step_integral,
+            ),
+            (self.right[i] + dr * step, self.left[i] + dl * step),
+            (dr * step_rate, dl * step_rate),
+        )
+
+
+def default_wheel_speed_profile() -> WheelSpeedProfile:
+    """The default platform path (stands in for the paper's Fig. 4).
+
+    Starts at rest, accelerates straight ahead to 1 m/s (10 rad/s wheels),
+    turns left, then right, and drives on straight. The values are wheel
+    speeds [rad/s]; with R_w = 0.1 m and b = 0.3 m the turns have a 1 m
+    radius at 1 m/s. Its peak accelerations are printed by
+    ``examples/kinematics_demo.py`` and listed in the README.
+    """
+    return WheelSpeedProfile(
+        times=[0.0, 2.0, 3.0, 4.0, 5.5, 6.5, 8.0, 9.0],
+        right=[0.0, 10.0, 10.0, 11.5, 11.5, 8.5, 8.5, 10.0],
+        left=[0.0, 10.0, 10.0, 8.5, 8.5, 11.5, 11.5, 10.0],
+    )
