@@ -13,13 +13,10 @@ from typing import Any
 
 import numpy as np
 
-from .dynamics import (
-    PathState,
-    hand_derived_terms,
-    world_state_from_path,
-)
+from .dynamics import hand_derived_terms
 from .errors import InvalidInputError
 from .paper_equations import printed_arm_terms
+from .path_state import PathState, world_state_from_path
 from .robot import Robot
 
 __all__ = ["SAMPLE_RANGES", "TYPICAL_PAN_ACCELERATION", "TYPICAL_STATE", "cross_check"]

@@ -17,8 +17,9 @@ from typing import Protocol
 
 import numpy as np
 
-from .gains import FiniteHorizonGains, PDGains
+from .gains import PDGains
 from .pointing import wrap_angle
+from .riccati import FiniteHorizonGains
 
 __all__ = ["ComputedTorqueController", "GainSchedule"]
 

@@ -6,49 +6,36 @@ After computed-torque feedback linearisation each joint's tracking error obeys
     J = integral_0^t_f (q_1 e^2 + q_2 e'^2 + r w^2) dt             (Eq. 23)
 
 with ``q_1 = a / e_max^2``, ``q_2 = b / e_rate_max^2`` (Eq. 28: a = 3 for pan,
-2 for tilt, b = 1) and r = 1. Three gain sets:
+2 for tilt, b = 1) and r = 1. This module gives the paper's gains, and
+:mod:`mobile_pointer.riccati` the LQR gains it compares them with.
 
-* :func:`critically_damped_gains`, the paper's choice: K_v^2 = 4 K_p
-  (Eq. 25), so ``e(t) = (e_0 + (e'_0 + lam e_0) t) exp(-lam t)`` with
-  ``lam = K_v / 2`` (Eq. 26), and J is minimised over lam. J is *not* a
-  quadratic function of the gains (the paper says it is): it is a rational
-  function of lam plus exp(-2 lam t_f) times another, growing like lam^3.
-  We solve dJ/dlam = 0 exactly (closed form, Brent's method), because J is so
-  flat at its minimum that minimising its value pins K_v only to ~1e-7.
-* :func:`riccati_gains`: the infinite-horizon LQR of the double integrator,
-  ``K_p = sqrt(q_1 / r)``, ``K_v = sqrt((q_2 + 2 sqrt(q_1 r)) / r)``, checked
-  against ``scipy.linalg.solve_continuous_are``.
-* :class:`FiniteHorizonGains`: the time-varying LQR gains from the Riccati
-  differential equation on [0, t_f] with no terminal weight. They do not
-  depend on the initial conditions (the paper says they do).
+:func:`critically_damped_gains` is the paper's choice: K_v^2 = 4 K_p
+(Eq. 25), so ``e(t) = (e_0 + (e'_0 + lam e_0) t) exp(-lam t)`` with
+``lam = K_v / 2`` (Eq. 26), and J is minimised over lam. J is *not* a
+quadratic function of the gains (the paper says it is): it is a rational
+function of lam plus exp(-2 lam t_f) times another, growing like lam^3. We
+solve dJ/dlam = 0 exactly (closed form, Brent's method), because J is so
+flat at its minimum that minimising its value pins K_v only to ~1e-7.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.integrate import solve_ivp
-from scipy.linalg import solve_continuous_are
 from scipy.optimize import brentq
 from scipy.special import gammainc
 
 from .errors import InvalidInputError, require_finite
 
 __all__ = [
-    "FiniteHorizonGains",
     "GainWeights",
     "PDGains",
     "critically_damped_cost",
     "critically_damped_cost_derivative",
     "critically_damped_gains",
-    "riccati_gains",
 ]
-
-_DOUBLE_INTEGRATOR_A = np.array([[0.0, 1.0], [0.0, 0.0]])
-_DOUBLE_INTEGRATOR_B = np.array([[0.0], [1.0]])
 
 
 @dataclass(frozen=True)
@@ -246,73 +233,3 @@ def critically_damped_gains(
         maxiter=200,
     )
     return PDGains(kp=lam * lam, kv=2.0 * lam)
-
-
-def riccati_gains(weights: GainWeights) -> PDGains:
-    """Infinite-horizon LQR gains of the double integrator (Table 3, Riccati).
-
-    Solved with ``scipy.linalg.solve_continuous_are``; the closed form
-    ``K_p = sqrt(q_1/r)``, ``K_v = sqrt((q_2 + 2 sqrt(q_1 r))/r)`` is a test.
-    """
-    q, r = weights.matrices()
-    p = solve_continuous_are(_DOUBLE_INTEGRATOR_A, _DOUBLE_INTEGRATOR_B, q, r)
-    k = np.linalg.solve(r, _DOUBLE_INTEGRATOR_B.T @ p)
-    return PDGains(kp=float(k[0, 0]), kv=float(k[0, 1]))
-
-
-class FiniteHorizonGains:
-    """Time-varying LQR gains on [0, t_f] (Riccati differential equation).
-
-    ``-P' = A^T P + P A - P B R^-1 B^T P + Q``, ``P(t_f) = 0``, gains
-    ``[K_p(t), K_v(t)] = R^-1 B^T P(t)``. Integrated backwards once with a
-    tight DOP853 tolerance; :meth:`at` reads its dense output. After t_f the
-    problem says nothing: the gains stay at their final value, K(t_f) = 0.
-
-    Args:
-        weights: The criterion's weights.
-        horizon: t_f [s], > 0.
-    """
-
-    def __init__(self, weights: GainWeights, horizon: float) -> None:
-        horizon = require_finite("horizon", horizon)
-        if horizon <= 0.0:
-            raise InvalidInputError("horizon", horizon, "a time > 0 s")
-        self.weights = weights
-        self.horizon = horizon
-        q1, q2, r = weights.q_position, weights.q_rate, weights.r_input
-
-        def riccati(_, p):  # p = (P11, P12, P22); returns dP/dt
-            p11, p12, p22 = p
-            return [
-                -(q1 - p12 * p12 / r),
-                -(p11 - p12 * p22 / r),
-                -(2.0 * p12 + q2 - p22 * p22 / r),
-            ]
-
-        solution = solve_ivp(
-            riccati,
-            (horizon, 0.0),
-            [0.0, 0.0, 0.0],
-            method="DOP853",
-            rtol=1e-12,
-            atol=1e-12,
-            dense_output=True,
-        )
-        if not solution.success:  # pragma: no cover - smooth, bounded problem
-            raise RuntimeError(f"Riccati integration failed: {solution.message}")
-        self._solution = solution.sol
-
-    def riccati(self, t: float) -> np.ndarray:
-        """P(t), shape (2, 2), for 0 <= t <= t_f."""
-        p11, p12, p22 = self._solution(min(max(t, 0.0), self.horizon))
-        return np.array([[p11, p12], [p12, p22]])
-
-    def at(self, t: float) -> PDGains:
-        """Gains at time t [s] (t >= t_f: the final, zero, gains)."""
-        _, p12, p22 = self._solution(min(max(t, 0.0), self.horizon))
-        r = self.weights.r_input
-        return PDGains(kp=float(p12 / r), kv=float(p22 / r))
-
-    def sample(self, times: Sequence[float]) -> list[PDGains]:
-        """Gains at several times."""
-        return [self.at(t) for t in times]

@@ -14,7 +14,8 @@ from __future__ import annotations
 import math
 from typing import TYPE_CHECKING
 
-from .dynamics import ArmTerms, PathState
+from .dynamics import ArmTerms
+from .path_state import PathState
 
 if TYPE_CHECKING:
     from .robot import RobotParameters

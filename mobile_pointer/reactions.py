@@ -33,8 +33,8 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from .dynamics import validate_state
 from .errors import InvalidInputError
+from .path_state import validate_state
 from .robot import Robot
 
 __all__ = ["PlatformReactions", "platform_reactions"]

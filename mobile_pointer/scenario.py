@@ -9,15 +9,15 @@ the valid range, before anything runs.
 
 from __future__ import annotations
 
-import math
 import sys
-from collections.abc import Callable, Mapping
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 from .errors import InvalidInputError, ScenarioError
-from .wheel_speeds import WheelSpeedProfile, default_wheel_speed_profile
+from .scenario_schema import GAIN_CHOICES, GAIN_SETS, SCHEMA, Key
+from .wheel_speeds import WheelSpeedProfile
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -32,142 +32,6 @@ __all__ = [
     "resolve_scenario",
     "wheel_speed_profile",
 ]
-
-#: Gain sets a run can use.
-GAIN_SETS = ("optimal", "riccati", "riccati_finite")
-#: Values of ``simulation.gains`` (and of ``--gains``).
-GAIN_CHOICES = (*GAIN_SETS, "both", "all")
-_DYNAMICS = ("pinocchio", "analytic")
-_DEFAULT_PROFILE = default_wheel_speed_profile()
-
-
-@dataclass(frozen=True)
-class _Key:
-    default: Any
-    valid: str
-    check: Callable[[Any], bool]
-    kind: str = "number"  # number | numbers | text | integer
-
-
-def _numbers(count: int | None, check: Callable[[float], bool] = math.isfinite):
-    def ok(values):
-        return (count is None or len(values) == count) and all(check(v) for v in values)
-
-    return ok
-
-
-def _positive(x: float) -> bool:
-    return math.isfinite(x) and x > 0.0
-
-
-_JOINT_GAIN_KEYS = {
-    "e_max": _Key(0.005, "an admissible error > 0 rad", _positive),
-    "e_rate_max": _Key(0.01, "an admissible error rate > 0 rad/s", _positive),
-    "rate_weight": _Key(1.0, "a weight > 0", _positive),
-    "input_weight": _Key(1.0, "a weight > 0", _positive),
-}
-
-#: The schema: section -> key -> _Key. Values in SI units, angles in radians.
-SCHEMA: dict[str, dict[str, _Key]] = {
-    "target": {
-        "position": _Key(
-            [100.0, 100.0, 10.0],
-            "3 finite numbers (x, y, z) in m",
-            _numbers(3),
-            "numbers",
-        ),
-    },
-    "platform": {
-        "initial_pose": _Key(
-            [0.0, 0.0, 0.0],
-            "3 finite numbers (x [m], y [m], heading [rad])",
-            _numbers(3),
-            "numbers",
-        ),
-        "knot_times": _Key(
-            list(_DEFAULT_PROFILE.times),
-            "increasing times in s, starting at 0",
-            _numbers(None),
-            "numbers",
-        ),
-        "right_wheel_speeds": _Key(
-            list(_DEFAULT_PROFILE.right),
-            "one finite speed in rad/s per knot",
-            _numbers(None),
-            "numbers",
-        ),
-        "left_wheel_speeds": _Key(
-            list(_DEFAULT_PROFILE.left),
-            "one finite speed in rad/s per knot",
-            _numbers(None),
-            "numbers",
-        ),
-    },
-    "arm": {
-        "initial_position": _Key(
-            [0.0, 0.0], "2 finite angles (pan, tilt) in rad", _numbers(2), "numbers"
-        ),
-        "initial_velocity": _Key(
-            [0.0, 0.0], "2 finite rates in rad/s", _numbers(2), "numbers"
-        ),
-        "controller_model": _Key(
-            "pinocchio", f"one of {_DYNAMICS}", lambda v: v in _DYNAMICS, "text"
-        ),
-    },
-    "gains": {
-        "horizon": _Key(1.0, "t_f > 0 s", _positive),
-        "design_initial_error": _Key(
-            [math.pi, math.pi],
-            "2 finite errors in rad, not both zero with a zero rate",
-            _numbers(2),
-            "numbers",
-        ),
-        "design_initial_error_rate": _Key(
-            [0.0, 0.0], "2 finite rates in rad/s", _numbers(2), "numbers"
-        ),
-    },
-    "gains.pan": {
-        **_JOINT_GAIN_KEYS,
-        "position_weight": _Key(3.0, "a weight > 0", _positive),
-    },
-    "gains.tilt": {
-        **_JOINT_GAIN_KEYS,
-        "position_weight": _Key(2.0, "a weight > 0", _positive),
-    },
-    "simulation": {
-        "gains": _Key(
-            "both", f"one of {GAIN_CHOICES}", lambda v: v in GAIN_CHOICES, "text"
-        ),
-        "duration": _Key(
-            10.0,
-            "a duration in s, 0 < duration <= 3600",
-            lambda v: _positive(v) and v <= 3600.0,
-        ),
-        "rtol": _Key(
-            1e-7,
-            "a relative tolerance, 1e-13 <= rtol <= 1e-3",
-            lambda v: 1e-13 <= v <= 1e-3,
-        ),
-        "atol": _Key(
-            1e-9,
-            "an absolute tolerance, 1e-15 <= atol <= 1e-3",
-            lambda v: 1e-15 <= v <= 1e-3,
-        ),
-        "output_rate": _Key(
-            100.0,
-            "a sample rate in Hz, 1 <= rate <= 10000",
-            lambda v: 1.0 <= v <= 10000.0,
-        ),
-    },
-    "animation": {
-        "gains": _Key(
-            "optimal", f"one of {GAIN_SETS}", lambda v: v in GAIN_SETS, "text"
-        ),
-        "frame_rate": _Key(
-            25.0, "frames per second, 1 <= rate <= 60", lambda v: 1.0 <= v <= 60.0
-        ),
-    },
-}
 
 
 @dataclass(frozen=True)
@@ -205,7 +69,7 @@ class Scenario:
         return out
 
 
-def _convert(dotted: str, spec: _Key, value: Any) -> Any:
+def _convert(dotted: str, spec: Key, value: Any) -> Any:
     given = value
 
     def fail(detail: str = "") -> ScenarioError:

@@ -5,12 +5,8 @@ from __future__ import annotations
 from typing import Any
 
 from .control import GainSchedule
-from .gains import (
-    FiniteHorizonGains,
-    GainWeights,
-    critically_damped_gains,
-    riccati_gains,
-)
+from .gains import GainWeights, critically_damped_gains
+from .riccati import FiniteHorizonGains, riccati_gains
 from .scenario import GAIN_SETS, Scenario
 
 __all__ = ["design_gains", "gain_report"]

@@ -32,27 +32,12 @@ __all__ = ["CSV_COLUMNS", "PointingSimulation", "Run"]
 #: Trajectory CSV columns, in order (SI units, radians).
 CSV_COLUMNS = (
     "t",
-    "x",
-    "y",
-    "heading",
-    "speed",
-    "yaw_rate",
+    *SAMPLE_FIELDS[:5],
     "pan",
     "tilt",
     "pan_rate",
     "tilt_rate",
-    "pan_des",
-    "tilt_des",
-    "pan_rate_des",
-    "tilt_rate_des",
-    "pan_acc_des",
-    "tilt_acc_des",
-    "tau_pan",
-    "tau_tilt",
-    "pan_error",
-    "tilt_error",
-    "pan_acc",
-    "tilt_acc",
+    *SAMPLE_FIELDS[5:],
 )
 _JOINTS = ("pan", "tilt")
 

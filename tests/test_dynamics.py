@@ -10,7 +10,8 @@ from scipy.integrate import solve_ivp
 from states import random_states
 
 import mobile_pointer as mp
-from mobile_pointer.dynamics import hand_derived_terms, path_state_from_world
+from mobile_pointer.dynamics import hand_derived_terms
+from mobile_pointer.path_state import PathState, path_state_from_world
 from mobile_pointer.plant import PrescribedPlatformPlant
 
 
@@ -113,7 +114,7 @@ def test_kinetic_energy_from_terms_matches_pinocchio(robot, params):
 
 
 def test_hand_derived_terms_sum_to_the_matrices(params):
-    state = mp.dynamics.PathState(0.3, -1.2, 0.7, 2.0, 0.5, 1.5, -0.8, 0.9, -2.0)
+    state = PathState(0.3, -1.2, 0.7, 2.0, 0.5, 1.5, -0.8, 0.9, -2.0)
     terms = hand_derived_terms(params, state)
     m, h = terms.matrices()
     assert h[0] == sum(terms.h_pan.values())

@@ -14,9 +14,10 @@ import pinocchio as pin
 import pytest
 
 import mobile_pointer as mp
-from mobile_pointer.dynamics import PathState, hand_derived_terms, world_state_from_path
+from mobile_pointer.dynamics import PinocchioArmDynamics, hand_derived_terms
 from mobile_pointer.kinematics import WORLD_FROM_DH_BASE, dh_table, dh_transform
 from mobile_pointer.paper_equations import printed_arm_terms, printed_kinetic_energy
+from mobile_pointer.path_state import PathState, world_state_from_path
 
 TARGET = (100.0, 100.0, 10.0)  # Table 2
 
@@ -279,7 +280,7 @@ def test_other_printed_terms_hold_without_axial_inertia(robot, params):
     inertia = old.inertia.copy()
     inertia[0, 0] = 0.0
     model.inertias[arm] = pin.Inertia(old.mass, old.lever, inertia)
-    dynamics = mp.dynamics.PinocchioArmDynamics(model)
+    dynamics = PinocchioArmDynamics(model)
     for state in _random_path_states(200, 6):
         printed = printed_arm_terms(flat, state, 0.0)
         correct = hand_derived_terms(flat, state)

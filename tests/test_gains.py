@@ -10,13 +10,12 @@ from scipy.integrate import quad, solve_ivp
 from scipy.linalg import solve_continuous_are
 
 from mobile_pointer.gains import (
-    FiniteHorizonGains,
     GainWeights,
     critically_damped_cost,
     critically_damped_cost_derivative,
     critically_damped_gains,
-    riccati_gains,
 )
+from mobile_pointer.riccati import FiniteHorizonGains, riccati_gains
 
 # Table 3 as printed: (K_p, K_v).
 TABLE_3_OPTIMAL = {

@@ -1,0 +1,231 @@
+"""Physical parameters and joint limits, read from the URDF.
+
+The single source of the numbers the rest of the package needs (Table 2 of
+the paper and our documented choices; see ``robot_description/README.md``):
+masses and inertias from Pinocchio's model of the URDF, the wheel geometry
+(R_w, b) and the joint limits from yourdfpy's view of the same file.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, fields
+
+import numpy as np
+import pinocchio as pin
+import yourdfpy
+
+from .errors import ModelAssumptionError, RobotDescriptionError
+
+__all__ = [
+    "JointLimits",
+    "RobotParameters",
+    "hand_model_problem",
+    "joint_limits",
+    "read_parameters",
+]
+
+_WHEELS = ("wheel_left", "wheel_right")
+_GEOMETRY_TOL = 1e-12  # [m] or [-]: exact layout checks on URDF numbers
+
+
+@dataclass(frozen=True)
+class JointLimits:
+    """Limits of one arm joint, read from its URDF ``<limit>`` tag.
+
+    Attributes:
+        lower: Lower position limit [rad] (``-inf`` for a continuous joint).
+        upper: Upper position limit [rad] (``+inf`` for a continuous joint).
+        velocity: Maximum speed [rad/s].
+        effort: Maximum torque [N m].
+    """
+
+    lower: float
+    upper: float
+    velocity: float
+    effort: float
+
+
+@dataclass(frozen=True)
+class RobotParameters:
+    """Physical parameters of the robot (Table 2 and our documented choices).
+
+    All values come from the URDF (see ``robot_description/README.md``).
+
+    Attributes:
+        platform_mass: M_plat [kg].
+        platform_yaw_inertia: I_plat, about the vertical through the platform
+            centre of mass [kg m^2].
+        pan_link_mass: M_1 [kg].
+        pan_link_yaw_inertia: I_1, about the pan axis [kg m^2].
+        arm_mass: M_2 [kg].
+        arm_transverse_inertia: I_2, about both transverse axes through the
+            arm's centre of mass [kg m^2].
+        arm_axial_inertia: About the arm axis [kg m^2] (neglected by the paper).
+        arm_com_distance: C, pivot to the arm's centre of mass [m].
+        arm_length: l, pivot to the arm tip (D-H frame 5) [m].
+        pivot_height: Height of the pan/tilt pivot above the platform
+            reference point [m].
+        track: b, distance between the two drive-wheel centres [m].
+        wheel_radius: R_w [m].
+        gravity: g, magnitude of the model's gravity [m/s^2].
+    """
+
+    platform_mass: float
+    platform_yaw_inertia: float
+    pan_link_mass: float
+    pan_link_yaw_inertia: float
+    arm_mass: float
+    arm_transverse_inertia: float
+    arm_axial_inertia: float
+    arm_com_distance: float
+    arm_length: float
+    pivot_height: float
+    track: float
+    wheel_radius: float
+    gravity: float
+
+    @staticmethod
+    def unit(name: str) -> str:
+        """SI unit of the parameter called ``name``."""
+        if name.endswith("mass"):
+            return "kg"
+        if name.endswith("inertia"):
+            return "kg m^2"
+        return "m/s^2" if name == "gravity" else "m"
+
+    def as_dict(self) -> dict[str, float]:
+        """Return the parameters as a plain ``{name: value}`` dictionary."""
+        return {f.name: getattr(self, f.name) for f in fields(self)}
+
+
+def _joint_id(model: pin.Model, name: str) -> int:
+    return int(model.getJointId(name))
+
+
+def read_parameters(model: pin.Model, urdf: yourdfpy.URDF) -> RobotParameters:
+    """Every physical parameter the package needs, from the URDF's models.
+
+    Args:
+        model: Pinocchio model of the URDF (masses, inertias, placements).
+        urdf: yourdfpy view of the same file (wheel visuals).
+
+    Returns:
+        The parameters.
+
+    Raises:
+        RobotDescriptionError: If the arm tip or the wheels are misplaced.
+    """
+    platform = model.inertias[_joint_id(model, "platform_heading")]
+    pan_link = model.inertias[_joint_id(model, "pan")]
+    arm = model.inertias[_joint_id(model, "tilt")]
+    tip = model.frames[model.getFrameId("arm_tip")]
+    if tip.parentJoint != _joint_id(model, "tilt"):
+        raise RobotDescriptionError("link 'arm_tip'", "must be fixed to link 'arm'")
+    tip_offset = tip.placement.translation
+    if not (tip_offset[0] > 0 and np.allclose(tip_offset[1:], 0.0, atol=_GEOMETRY_TOL)):
+        raise RobotDescriptionError(
+            "link 'arm_tip'", f"must lie on the arm's +x axis, found {list(tip_offset)}"
+        )
+    wheel_radius, track = _wheel_geometry(urdf)
+    return RobotParameters(
+        platform_mass=float(platform.mass),
+        platform_yaw_inertia=float(platform.inertia[2, 2]),
+        pan_link_mass=float(pan_link.mass),
+        pan_link_yaw_inertia=float(pan_link.inertia[2, 2]),
+        arm_mass=float(arm.mass),
+        arm_transverse_inertia=float(arm.inertia[1, 1]),
+        arm_axial_inertia=float(arm.inertia[0, 0]),
+        arm_com_distance=float(arm.lever[0]),
+        arm_length=float(tip_offset[0]),
+        pivot_height=float(
+            model.jointPlacements[_joint_id(model, "pan")].translation[2]
+        ),
+        track=track,
+        wheel_radius=wheel_radius,
+        gravity=float(np.linalg.norm(model.gravity.linear)),
+    )
+
+
+def _wheel_geometry(urdf: yourdfpy.URDF) -> tuple[float, float]:
+    """Return (R_w, b) from the drive-wheel visuals of link ``platform``."""
+    visuals = {v.name: v for v in urdf.link_map["platform"].visuals}
+    centres, radii = [], []
+    for name in _WHEELS:
+        visual = visuals.get(name)
+        if visual is None or visual.geometry.cylinder is None:
+            raise RobotDescriptionError(
+                f"link 'platform' visual '{name}'",
+                "missing or not a cylinder (R_w and b are read from it)",
+            )
+        origin = np.eye(4) if visual.origin is None else visual.origin
+        if not np.allclose(np.abs(origin[:3, 2]), [0.0, 1.0, 0.0], atol=1e-9):
+            raise RobotDescriptionError(
+                f"link 'platform' visual '{name}'", "wheel axis must be along y"
+            )
+        centres.append(origin[:3, 3])
+        radii.append(float(visual.geometry.cylinder.radius))
+    left, right = centres
+    symmetric = (
+        abs(left[0]) <= _GEOMETRY_TOL
+        and abs(right[0]) <= _GEOMETRY_TOL
+        and (abs(left[1] + right[1]) <= _GEOMETRY_TOL and left[1] > 0)
+    )
+    if not symmetric or abs(radii[0] - radii[1]) > _GEOMETRY_TOL:
+        raise RobotDescriptionError(
+            "link 'platform' wheels",
+            "wheel_left/wheel_right must be equal and at (0, +-b/2): the platform "
+            "reference point is the axle midpoint",
+        )
+    return radii[0], float(left[1] - right[1])
+
+
+def joint_limits(urdf: yourdfpy.URDF, name: str) -> JointLimits:
+    """Limits of joint ``name`` from its ``<limit>`` tag.
+
+    Raises:
+        RobotDescriptionError: If the effort or velocity limit is missing.
+    """
+    joint = urdf.joint_map[name]
+    limit = joint.limit
+    if limit is None or limit.effort is None or limit.velocity is None:
+        raise RobotDescriptionError(
+            f"joint '{name}'", "needs effort and velocity limits"
+        )
+    continuous = joint.type == "continuous"
+    return JointLimits(
+        lower=-math.inf if continuous else float(limit.lower),
+        upper=math.inf if continuous else float(limit.upper),
+        velocity=float(limit.velocity),
+        effort=float(limit.effort),
+    )
+
+
+def hand_model_problem(model: pin.Model) -> ModelAssumptionError | None:
+    """Check the mass layout the hand-derived model (Eqs. 10-17) assumes."""
+    checks = (
+        (
+            "platform_heading",
+            "link 'platform'",
+            (0, 1),
+            "centre of mass on the vertical through the reference point",
+        ),
+        ("pan", "link 'pan_link'", (0, 1), "centre of mass on the pan axis"),
+        ("tilt", "link 'arm'", (1, 2), "centre of mass on the arm axis"),
+    )
+    for joint, element, axes, what in checks:
+        lever = model.inertias[_joint_id(model, joint)].lever
+        if not np.allclose(lever[list(axes)], 0.0, atol=_GEOMETRY_TOL):
+            return ModelAssumptionError(
+                element, f"needs its {what}; lever {list(lever)}"
+            )
+    arm_inertia = model.inertias[_joint_id(model, "tilt")].inertia
+    off_diagonal = arm_inertia - np.diag(np.diag(arm_inertia))
+    if not np.allclose(off_diagonal, 0.0, atol=1e-15) or not math.isclose(
+        arm_inertia[1, 1], arm_inertia[2, 2], rel_tol=1e-12
+    ):
+        return ModelAssumptionError(
+            "link 'arm'",
+            "needs a symmetric cross-section: diagonal inertia, iyy == izz",
+        )
+    return None
