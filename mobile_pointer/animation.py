@@ -11,8 +11,8 @@ from pathlib import Path
 
 from .meshcat_offline import offline_visualizer
 from .robot import Robot
-from .simulation import Run
-from .viewer import PointingScene, frame_times
+from .simulation import Run, uniform_times
+from .viewer import PointingScene
 
 __all__ = ["recording_html", "write_recording"]
 
@@ -33,7 +33,7 @@ def recording_html(robot: Robot, target, run: Run, frame_rate: float) -> str:
     scene = PointingScene.for_run(robot, target, run)
     scene.draw(vis)
     scene.show(vis, run.configuration(0.0))
-    times = frame_times(float(run.columns["t"][-1]), frame_rate)
+    times = uniform_times(float(run.columns["t"][-1]), frame_rate)
     animation = scene.animation(vis, run.configuration, times, frame_rate)
     vis.set_animation(animation, play=False, repetitions=1)
     return vis.static_html()

@@ -109,12 +109,19 @@ def chromium_missing() -> str | None:
 
 
 class MeshcatPage:
-    """A loaded meshcat page (wraps a Playwright page)."""
+    """A loaded meshcat page (wraps a Playwright page).
+
+    Attributes:
+        errors: Uncaught page errors, from before the page loaded on.
+        requests: URLs of every request the page made, from before it loaded.
+    """
 
     def __init__(self, page) -> None:
         self.page = page
         self.errors: list[str] = []
+        self.requests: list[str] = []
         page.on("pageerror", lambda exc: self.errors.append(str(exc)))
+        page.on("request", lambda request: self.requests.append(request.url))
 
     def wait_for(self, paths: Sequence[str], timeout_s: float = 30.0) -> None:
         """Wait until every node in ``paths`` (``/meshcat/...``) exists."""

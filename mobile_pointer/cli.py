@@ -15,7 +15,8 @@ import sys
 from collections.abc import Callable, Sequence
 from typing import Any
 
-from .errors import MobilePointerError
+from .configuration import ARM_JOINTS
+from .errors import InvalidInputError, MobilePointerError
 
 __all__ = ["main"]
 
@@ -69,6 +70,14 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
     from .robot import load_robot
     from .simulation import PointingSimulation
 
+    out = Path(args.out)
+    if out.exists() and not out.is_dir():
+        raise InvalidInputError(
+            "--out",
+            str(out),
+            "a directory, or a path where one can be created",
+            "it is a file",
+        )
     scenario = _scenario(args)
     robot = load_robot(args.urdf)
     simulation = PointingSimulation(robot, scenario)
@@ -77,9 +86,27 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
         LOG.info("simulating with the %s gains ...", name)
         runs[name] = simulation.run(name)
     document = summary_document(scenario.as_dict(), runs)
+    for name, run in document["runs"].items():
+        for joint, over in run["over_effort_limit"].items():
+            if over:
+                LOG.warning(
+                    "%s gains: peak %s torque %.1f N m exceeds the URDF effort "
+                    "limit %.0f N m (the controller does not saturate)",
+                    name,
+                    joint,
+                    run["peak_torque"][joint],
+                    run["effort_limit"][joint],
+                )
     target = scenario["target.position"]
-    e_max = {j: scenario[f"gains.{j}.e_max"] for j in ("pan", "tilt")}
-    shown = runs.get(scenario["animation.gains"], next(iter(runs.values())))
+    e_max = {j: scenario[f"gains.{j}.e_max"] for j in ARM_JOINTS}
+    shown = runs.get(scenario["animation.gains"])
+    if shown is None:
+        shown = next(iter(runs.values()))
+        LOG.warning(
+            "animation.gains = %r was not simulated; the animation shows the %s gains",
+            scenario["animation.gains"],
+            shown.name,
+        )
 
     def write_animation(folder: Path) -> None:
         from .animation import write_recording
@@ -93,7 +120,6 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
         )
 
     writers = [lambda d: save_figures(runs, target, e_max, d), write_animation]
-    out = Path(args.out)
     written = write_results(out, document, runs, writers)
     for path in written:
         print(f"wrote {path}", file=sys.stderr)
@@ -139,6 +165,16 @@ def _cmd_view(args: argparse.Namespace) -> int:
     )
 
 
+def _seed(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"{value} is not >= 0")
+    return value
+
+
 def _port(text: str) -> int:
     value = _positive_int(text)
     if not 1024 <= value <= 65535:
@@ -161,7 +197,7 @@ def _gains_text(report: dict[str, Any]) -> str:
         f"{'':6s} {'':3s} {'optimal':>16s} {'Riccati':>16s} {'Riccati, t_f':>16s}",
         f"{'':6s} {'':3s} {'':>16s} {'(t_f = inf)':>16s} {'(at t = 0)':>16s}",
     ]
-    for joint in ("pan", "tilt"):
+    for joint in ARM_JOINTS:
         for gain in ("kp", "kv"):
             lines.append(
                 f"{joint:6s} {gain:3s} {report['optimal'][joint][gain]:16.10g} "
@@ -251,7 +287,9 @@ def _parser() -> argparse.ArgumentParser:
         default=1000,
         help="number of random states (default 1000)",
     )
-    check.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    check.add_argument(
+        "--seed", type=_seed, default=0, help="random seed, >= 0 (default 0)"
+    )
     check.add_argument(
         "--urdf", default=None, help="URDF file (default: the package's)"
     )

@@ -12,13 +12,11 @@ model look-ups, no input checks (the scenario was checked once).
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from .control import ComputedTorqueController
 from .plant import PrescribedPlatformPlant
-from .platform import PlatformTrajectory
+from .platform import PlatformTrajectory, motion_in_world
 from .pointing import reference_angles
 
 __all__ = ["SAMPLE_FIELDS", "ClosedLoop"]
@@ -84,18 +82,11 @@ class ClosedLoop:
         reference = reference_angles(
             tx, ty, tz, self.pivot_height, x, y, heading, speed, yaw_rate, acc, yaw_acc
         )
-        c, s = math.cos(heading), math.sin(heading)
-        centripetal = speed * yaw_rate
+        vx, vy, ax, ay = motion_in_world(heading, speed, yaw_rate, acc)
         q, v, a = self._q, self._v, self._a
         q[0], q[1], q[2], q[3], q[4] = x, y, heading, pan, tilt
-        v[0], v[1], v[2], v[3], v[4] = (
-            speed * c,
-            speed * s,
-            yaw_rate,
-            pan_rate,
-            tilt_rate,
-        )
-        a[0], a[1], a[2] = acc * c - centripetal * s, acc * s + centripetal * c, yaw_acc
+        v[0], v[1], v[2], v[3], v[4] = vx, vy, yaw_rate, pan_rate, tilt_rate
+        a[0], a[1], a[2] = ax, ay, yaw_acc
         tau_pan, tau_tilt, pan_error, tilt_error = self.controller.command(
             t, q, v, a, reference
         )

@@ -13,10 +13,12 @@ from collections.abc import Sequence
 
 import numpy as np
 
-__all__ = ["CONFIGURATION_NAMES", "NQ_PINOCCHIO", "to_pinocchio"]
+__all__ = ["ARM_JOINTS", "CONFIGURATION_NAMES", "NQ_PINOCCHIO", "to_pinocchio"]
 
 #: Names of the five configuration coordinates, in URDF/Pinocchio joint order.
 CONFIGURATION_NAMES = ("x", "y", "heading", "pan", "tilt")
+#: Actuated arm joints, in order (pan = theta_2, tilt = theta_3 of the paper).
+ARM_JOINTS = ("pan", "tilt")
 #: Size of Pinocchio's configuration vector for this robot.
 NQ_PINOCCHIO = 7
 

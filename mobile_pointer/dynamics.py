@@ -142,7 +142,7 @@ class PinocchioArmDynamics:
             platform_acceleration[1],
             (platform_acceleration[2]),
         )
-        mass = pin.crba(self.model, self.data, qp)  # full symmetric in pin >= 3
+        mass = pin.crba(self.model, self.data, qp)  # full symmetric in pin >= 4
         bias = pin.rnea(self.model, self.data, qp, v, a)
         return (
             mass.item(3, 3),

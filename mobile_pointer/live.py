@@ -19,8 +19,8 @@ from typing import TextIO
 
 from .meshcat_server import MeshcatServer
 from .robot import Robot
-from .simulation import Run
-from .viewer import PointingScene, frame_times
+from .simulation import Run, uniform_times
+from .viewer import PointingScene
 
 with warnings.catch_warnings():  # meshcat imports zmq, which warns on import
     warnings.simplefilter("ignore", DeprecationWarning)
@@ -66,7 +66,7 @@ def live_view(
         for sig in (signal.SIGINT, signal.SIGTERM)
     }
     scene = PointingScene.for_run(robot, target, run)
-    times = frame_times(float(run.columns["t"][-1]), frame_rate)
+    times = uniform_times(float(run.columns["t"][-1]), frame_rate)
     try:
         with MeshcatServer(port) as server:
             vis = _connect(server.zmq_url)

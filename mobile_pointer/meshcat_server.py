@@ -16,6 +16,7 @@ outlives the command that started it.
 from __future__ import annotations
 
 import argparse
+import logging
 import os
 import select
 import signal
@@ -25,25 +26,35 @@ import sys
 import time
 import warnings
 
+from .errors import InvalidInputError
+
 __all__ = ["LOOPBACK", "MeshcatServer", "free_port"]
 
 LOOPBACK = "127.0.0.1"
+LOG = logging.getLogger(__name__)
 
 
 def free_port(start: int, attempts: int = 100) -> int:
     """First port >= start that is free on 127.0.0.1.
 
     Raises:
-        OSError: If none of ``attempts`` consecutive ports is free.
+        InvalidInputError: If none of ``attempts`` consecutive ports (nor any
+            up to 65535) is free.
     """
-    for port in range(start, min(start + attempts, 65536)):
+    last = min(start + attempts - 1, 65535)
+    for port in range(start, last + 1):
         with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as probe:
             try:
                 probe.bind((LOOPBACK, port))
             except OSError:
                 continue
             return port
-    raise OSError(f"no free port in {start}..{start + attempts - 1} on {LOOPBACK}")
+    raise InvalidInputError(
+        "--port",
+        start,
+        f"a port with a free one in {start}..{last} on {LOOPBACK}",
+        "all are in use",
+    )
 
 
 def _serve(web_port: int | None, parent: int | None) -> int:  # pragma: no cover
@@ -63,10 +74,7 @@ def _serve(web_port: int | None, parent: int | None) -> int:  # pragma: no cover
             app.listen = listen_on_loopback
             return app
 
-    port = None if web_port is None else free_port(web_port)
-    if web_port is not None and port != web_port:
-        print(f"port {web_port} is in use; serving on {port}", file=sys.stderr)
-    bridge = LoopbackBridge(host=LOOPBACK, port=port)
+    bridge = LoopbackBridge(host=LOOPBACK, port=web_port)
     print(f"zmq_url={bridge.zmq_url}", flush=True)
     print(f"web_url={bridge.web_url}", flush=True)
     loop = bridge.ioloop.asyncio_loop
@@ -90,8 +98,8 @@ class MeshcatServer:
     """Run the loopback meshcat server for the duration of a ``with`` block.
 
     Args:
-        web_port: Preferred web port (the next free one is taken if it is in
-            use); None for meshcat's default search from 7000.
+        web_port: Preferred web port; if it is in use the next free one is
+            taken (a warning says so). None: meshcat's own search from 7000.
         timeout: Seconds to wait for the server to report its URLs.
 
     Attributes:
@@ -116,7 +124,10 @@ class MeshcatServer:
             str(os.getpid()),
         ]
         if self.web_port is not None:
-            command += ["--web-port", str(self.web_port)]
+            port = free_port(self.web_port)
+            if port != self.web_port:
+                LOG.warning("port %d is in use; serving on %d", self.web_port, port)
+            command += ["--web-port", str(port)]
         self.process = subprocess.Popen(
             command, stdout=subprocess.PIPE, bufsize=0, start_new_session=True
         )

@@ -127,6 +127,13 @@ def read_parameters(model: pin.Model, urdf: yourdfpy.URDF) -> RobotParameters:
         raise RobotDescriptionError(
             "link 'arm_tip'", f"must lie on the arm's +x axis, found {list(tip_offset)}"
         )
+    for link, body in (("platform", platform), ("pan_link", pan_link), ("arm", arm)):
+        _require_physical(link, body)
+    if not arm.lever[0] > 0.0:
+        raise RobotDescriptionError(
+            "link 'arm'",
+            f"centre of mass C = {arm.lever[0]} m must be > 0 (out along the arm)",
+        )
     wheel_radius, track = _wheel_geometry(urdf)
     return RobotParameters(
         platform_mass=float(platform.mass),
@@ -147,6 +154,22 @@ def read_parameters(model: pin.Model, urdf: yourdfpy.URDF) -> RobotParameters:
     )
 
 
+def _require_physical(link: str, body: pin.Inertia) -> None:
+    """A rigid body with positive mass and positive principal inertias."""
+    if not (math.isfinite(body.mass) and body.mass > 0.0):
+        raise RobotDescriptionError(
+            f"link '{link}'",
+            f"mass = {body.mass} kg; expected a finite mass > 0 "
+            "(urdfdom drops an <inertial> it cannot parse, e.g. one with nan)",
+        )
+    moments = np.linalg.eigvalsh(body.inertia)
+    if not (np.all(np.isfinite(moments)) and moments.min() > 0.0):
+        raise RobotDescriptionError(
+            f"link '{link}'",
+            f"principal inertias {moments.tolist()} kg m^2; expected finite values > 0",
+        )
+
+
 def _wheel_geometry(urdf: yourdfpy.URDF) -> tuple[float, float]:
     """Return (R_w, b) from the drive-wheel visuals of link ``platform``."""
     visuals = {v.name: v for v in urdf.link_map["platform"].visuals}
@@ -164,7 +187,13 @@ def _wheel_geometry(urdf: yourdfpy.URDF) -> tuple[float, float]:
                 f"link 'platform' visual '{name}'", "wheel axis must be along y"
             )
         centres.append(origin[:3, 3])
-        radii.append(float(visual.geometry.cylinder.radius))
+        radius = float(visual.geometry.cylinder.radius)
+        if not (math.isfinite(radius) and radius > 0.0):
+            raise RobotDescriptionError(
+                f"link 'platform' visual '{name}'",
+                f"radius {radius} m; expected R_w > 0",
+            )
+        radii.append(radius)
     left, right = centres
     symmetric = (
         abs(left[0]) <= _GEOMETRY_TOL
@@ -202,14 +231,13 @@ def joint_limits(urdf: yourdfpy.URDF, name: str) -> JointLimits:
 
 
 def hand_model_problem(model: pin.Model) -> ModelAssumptionError | None:
-    """Check the mass layout the hand-derived model (Eqs. 10-17) assumes."""
+    """Check the mass layout the hand-derived arm model (Eqs. 14-17) assumes.
+
+    The platform's own mass layout does not enter the arm's equations, so it
+    is not checked here (it matters for the platform reactions, which come
+    from Pinocchio for any layout).
+    """
     checks = (
-        (
-            "platform_heading",
-            "link 'platform'",
-            (0, 1),
-            "centre of mass on the vertical through the reference point",
-        ),
         ("pan", "link 'pan_link'", (0, 1), "centre of mass on the pan axis"),
         ("tilt", "link 'arm'", (1, 2), "centre of mass on the arm axis"),
     )

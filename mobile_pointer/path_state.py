@@ -15,6 +15,7 @@ from typing import NamedTuple
 import numpy as np
 
 from .errors import InvalidInputError, NonholonomicConstraintError
+from .platform import motion_in_world
 
 __all__ = [
     "NONHOLONOMIC_TOLERANCE",
@@ -156,23 +157,9 @@ def world_state_from_path(
     Returns:
         ``(q, v, platform_acceleration)`` in the world frame.
     """
-    c, s = math.cos(state.heading), math.sin(state.heading)
-    centripetal = state.speed * state.yaw_rate
+    vx, vy, ax, ay = motion_in_world(
+        state.heading, state.speed, state.yaw_rate, state.acceleration
+    )
     q = np.array([x, y, state.heading, state.pan, state.tilt])
-    v = np.array(
-        [
-            state.speed * c,
-            state.speed * s,
-            state.yaw_rate,
-            state.pan_rate,
-            state.tilt_rate,
-        ]
-    )
-    platform_acceleration = np.array(
-        [
-            state.acceleration * c - centripetal * s,
-            state.acceleration * s + centripetal * c,
-            state.yaw_acceleration,
-        ]
-    )
-    return q, v, platform_acceleration
+    v = np.array([vx, vy, state.yaw_rate, state.pan_rate, state.tilt_rate])
+    return q, v, np.array([ax, ay, state.yaw_acceleration])

@@ -32,12 +32,34 @@ import numpy as np
 from .errors import InvalidInputError, require_finite
 from .wheel_speeds import WheelSpeedProfile
 
-__all__ = ["PlatformState", "PlatformTrajectory"]
+__all__ = ["PlatformState", "PlatformTrajectory", "motion_in_world"]
 
 _NODE_SPACING = 0.02  # [s] Hermite nodes for x(t), y(t); error ~ 1e-14 m
 _GAUSS_NODES, _GAUSS_WEIGHTS = (
     tuple(float(v) for v in array) for array in np.polynomial.legendre.leggauss(10)
 )
+
+
+def motion_in_world(
+    heading: float, speed: float, yaw_rate: float, acceleration: float
+) -> tuple[float, float, float, float]:
+    """World velocity and acceleration of a platform moving along its heading.
+
+    ``v = speed e_h``, ``a = acceleration e_h + speed yaw_rate e_l`` with
+    ``e_h = (cos h, sin h)`` and ``e_l = (-sin h, cos h)``: no side slip, so
+    the lateral acceleration is the centripetal one.
+
+    Returns:
+        ``(dx/dt, dy/dt, d2x/dt2, d2y/dt2)`` [m/s, m/s, m/s^2, m/s^2].
+    """
+    c, s = math.cos(heading), math.sin(heading)
+    centripetal = speed * yaw_rate
+    return (
+        speed * c,
+        speed * s,
+        acceleration * c - centripetal * s,
+        acceleration * s + centripetal * c,
+    )
 
 
 @dataclass(frozen=True)
@@ -67,18 +89,14 @@ class PlatformState:
     @property
     def velocity_in_world(self) -> tuple[float, float]:
         """World-frame velocity ``(dx/dt, dy/dt)`` [m/s]."""
-        c, s = math.cos(self.heading), math.sin(self.heading)
-        return self.speed * c, self.speed * s
+        return motion_in_world(self.heading, self.speed, 0.0, 0.0)[:2]
 
     @property
     def acceleration_in_world(self) -> tuple[float, float]:
         """World-frame acceleration ``(d2x/dt2, d2y/dt2)`` [m/s^2]."""
-        c, s = math.cos(self.heading), math.sin(self.heading)
-        centripetal = self.speed * self.yaw_rate
-        return (
-            self.acceleration * c - centripetal * s,
-            self.acceleration * s + centripetal * c,
-        )
+        return motion_in_world(
+            self.heading, self.speed, self.yaw_rate, self.acceleration
+        )[2:]
 
 
 class PlatformTrajectory:
@@ -168,13 +186,7 @@ class PlatformTrajectory:
 
     def _world_derivatives(self, t: float) -> tuple[float, ...]:
         _, heading, speed, yaw_rate, acc, _ = self.path_coordinates(t)
-        c, s = math.cos(heading), math.sin(heading)
-        return (
-            speed * c,
-            speed * s,
-            acc * c - speed * yaw_rate * s,
-            acc * s + speed * yaw_rate * c,
-        )
+        return motion_in_world(heading, speed, yaw_rate, acc)
 
     def _build_position_nodes(self) -> None:
         """Integrate x, y to nodes up to the last knot (10-point Gauss)."""

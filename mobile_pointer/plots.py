@@ -1,7 +1,8 @@
 """Figures of a simulation (the paper's Figs. 4-6, plus the errors).
 
-matplotlib is imported here only, with the non-interactive Agg backend, so
-that the rest of the package never opens a window or needs a display.
+Figures are drawn on ``matplotlib.figure.Figure`` objects directly, never
+through pyplot: no window, no display needed, and a user's interactive
+backend is left alone.
 """
 
 from __future__ import annotations
@@ -11,6 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .configuration import ARM_JOINTS
 from .simulation import Run
 
 __all__ = ["FIGURES", "save_figures"]
@@ -27,21 +29,19 @@ _LABEL = {
     "riccati": "Riccati, infinite t_f",
     "riccati_finite": "Riccati, finite t_f",
 }
-_JOINTS = (("pan", "pan θ2"), ("tilt", "tilt θ3"))
+_JOINT_LABELS = {"pan": "pan θ2", "tilt": "tilt θ3"}
 
 
-def _pyplot():
-    import matplotlib
+def _figure(rows: int = 1, **kwargs):
+    from matplotlib.figure import Figure
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
+    figure = Figure(figsize=kwargs.pop("figsize"))
+    return figure, figure.subplots(rows, 1, **kwargs)
 
 
-def _path(plt, run: Run, target: tuple[float, float, float], out: Path) -> None:
+def _path(run: Run, target: tuple[float, float, float], out: Path) -> None:
     c = run.columns
-    fig, ax = plt.subplots(figsize=(6.0, 5.0))
+    fig, ax = _figure(figsize=(6.0, 5.0))
     ax.plot(c["x"], c["y"], color="0.2", lw=1.8, label="platform reference point")
     ax.plot(c["x"][0], c["y"][0], "o", color="tab:green", label="start")
     ax.plot(c["x"][-1], c["y"][-1], "s", color="tab:red", label="end")
@@ -80,11 +80,9 @@ def _path(plt, run: Run, target: tuple[float, float, float], out: Path) -> None:
     ax.legend(fontsize=8, loc="best")
     fig.tight_layout()
     fig.savefig(out, dpi=110)
-    plt.close(fig)
 
 
 def _per_joint(
-    plt,
     runs: Mapping[str, Run],
     out: Path,
     title: str,
@@ -95,8 +93,9 @@ def _per_joint(
     log: bool = False,
     desired: bool = False,
 ) -> None:
-    fig, axes = plt.subplots(2, 1, figsize=(7.5, 6.0), sharex=True)
-    for ax, (joint, label) in zip(axes, _JOINTS, strict=True):
+    fig, axes = _figure(2, figsize=(7.5, 6.0), sharex=True)
+    for ax, joint in zip(axes, ARM_JOINTS, strict=True):
+        label = _JOINT_LABELS[joint]
         for name, run in runs.items():
             color, style = _STYLE[name]
             ax.plot(
@@ -137,7 +136,6 @@ def _per_joint(
     axes[-1].set_xlabel("t [s]")
     fig.tight_layout()
     fig.savefig(out, dpi=110)
-    plt.close(fig)
 
 
 def save_figures(
@@ -157,13 +155,11 @@ def save_figures(
     Returns:
         The paths written, in ``FIGURES`` order.
     """
-    plt = _pyplot()
     first = next(iter(runs.values()))
     horizon = first.horizon
     paths = [out_dir / name for name in FIGURES]
-    _path(plt, first, target, paths[0])
+    _path(first, target, paths[0])
     _per_joint(
-        plt,
         runs,
         paths[1],
         "Desired and actual arm angles (cf. Fig. 5)",
@@ -173,7 +169,6 @@ def save_figures(
         desired=True,
     )
     _per_joint(
-        plt,
         runs,
         paths[2],
         "Arm torques (cf. Fig. 6)",
@@ -182,7 +177,6 @@ def save_figures(
         horizon,
     )
     _per_joint(
-        plt,
         runs,
         paths[3],
         "Tracking error",

@@ -22,7 +22,7 @@ from collections.abc import Sequence
 from typing import NamedTuple
 
 from .errors import InvalidInputError, PointingSingularityError, require_finite
-from .platform import PlatformState
+from .platform import PlatformState, motion_in_world
 
 __all__ = [
     "PointingReference",
@@ -147,13 +147,11 @@ def reference_angles(
     Raises:
         PointingSingularityError: If the target is on the pan axis.
     """
-    c, s = math.cos(heading), math.sin(heading)
     # Target relative to the pivot, and its derivatives (the target is fixed,
     # so they are minus the platform's world velocity and acceleration).
     dx, dy, dz = tx - x, ty - y, tz - pivot_height
-    vx, vy = -speed * c, -speed * s
-    centripetal = speed * yaw_rate
-    ax, ay = -(acc * c - centripetal * s), -(acc * s + centripetal * c)
+    px, py, pax, pay = motion_in_world(heading, speed, yaw_rate, acc)
+    vx, vy, ax, ay = -px, -py, -pax, -pay
 
     rho2 = dx * dx + dy * dy
     rho = math.sqrt(rho2)

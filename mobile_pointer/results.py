@@ -17,6 +17,7 @@ from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
+from .configuration import ARM_JOINTS
 from .simulation import CSV_COLUMNS, Run
 
 __all__ = ["summary_document", "write_csv", "write_results"]
@@ -36,11 +37,11 @@ def summary_document(
             "initial_torque_ratio_riccati_to_optimal": {
                 joint: abs(riccati["initial_torque"][joint])
                 / abs(optimal["initial_torque"][joint])
-                for joint in ("pan", "tilt")
+                for joint in ARM_JOINTS
             },
             "peak_torque_ratio_riccati_to_optimal": {
                 joint: riccati["peak_torque"][joint] / optimal["peak_torque"][joint]
-                for joint in ("pan", "tilt")
+                for joint in ARM_JOINTS
             },
         }
     return document
@@ -63,6 +64,9 @@ def write_results(
     extra_writers: Sequence[Callable[[Path], object]] = (),
 ) -> list[Path]:
     """Write summary, CSVs and the extra files, atomically into ``out_dir``.
+
+    Trajectory CSVs left in ``out_dir`` by an earlier run with other gain sets
+    are removed, so the folder always matches its ``summary.json``.
 
     Args:
         out_dir: Output directory (created if missing).
@@ -93,6 +97,11 @@ def write_results(
             target = out_dir / item.name
             os.replace(item, target)
             written.append(target)
+        # A trajectory of a gain set not run this time would contradict the
+        # new summary: remove it (only files of this pattern, never others).
+        for stale in out_dir.glob("trajectory_*.csv"):
+            if stale not in written:
+                stale.unlink()
         return written
     finally:
         shutil.rmtree(staging, ignore_errors=True)

@@ -20,7 +20,7 @@ import numpy as np
 import pinocchio as pin
 import yourdfpy
 
-from .configuration import CONFIGURATION_NAMES, to_pinocchio
+from .configuration import ARM_JOINTS, CONFIGURATION_NAMES, to_pinocchio
 from .dynamics import DYNAMICS_METHODS, AnalyticArmDynamics, PinocchioArmDynamics
 from .errors import InvalidInputError, RobotDescriptionError
 from .parameters import (
@@ -45,8 +45,6 @@ __all__ = [
 
 #: Prescribed platform joints.
 PLATFORM_JOINTS = ("platform_x", "platform_y", "platform_heading")
-#: Actuated arm joints (pan = theta_2, tilt = theta_3 of the paper).
-ARM_JOINTS = ("pan", "tilt")
 
 # (joint, URDF type, axis in its parent frame). The kinematics of this package
 # (pointing IK, D-H chain, hand-derived dynamics) is written for this layout.

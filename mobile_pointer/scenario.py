@@ -15,8 +15,16 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from .configuration import ARM_JOINTS
 from .errors import InvalidInputError, ScenarioError
-from .scenario_schema import GAIN_CHOICES, GAIN_SETS, SCHEMA, Key
+from .scenario_schema import (
+    GAIN_CHOICES,
+    GAIN_SETS,
+    MAX_FRAMES,
+    MAX_SAMPLES,
+    SCHEMA,
+    Key,
+)
 from .wheel_speeds import WheelSpeedProfile
 
 if sys.version_info >= (3, 11):
@@ -166,7 +174,31 @@ def _cross_checks(scenario: Scenario) -> None:
         for old, new in names.items():
             key, valid = key.replace(old, new), valid.replace(f"{old}[", f"{new}[")
         raise ScenarioError(key, exc.value, valid) from None
-    for k, joint in enumerate(("pan", "tilt")):
+    duration = scenario["simulation.duration"]
+    if scenario["gains.horizon"] > duration:
+        raise ScenarioError(
+            "gains.horizon",
+            scenario["gains.horizon"],
+            f"t_f <= simulation.duration = {duration:g} s (the errors "
+            "at t_f must be simulated)",
+        )
+    samples = duration * scenario["simulation.output_rate"]
+    if samples > MAX_SAMPLES:
+        raise ScenarioError(
+            "simulation.output_rate",
+            scenario["simulation.output_rate"],
+            f"<= {MAX_SAMPLES / duration:g} Hz for a {duration:g} s run "
+            f"(at most {MAX_SAMPLES} samples)",
+        )
+    frames = duration * scenario["animation.frame_rate"]
+    if frames > MAX_FRAMES:
+        raise ScenarioError(
+            "animation.frame_rate",
+            scenario["animation.frame_rate"],
+            f"<= {MAX_FRAMES / duration:g} frames/s for a {duration:g} s "
+            f"run (at most {MAX_FRAMES} frames, about 10 MB)",
+        )
+    for k, joint in enumerate(ARM_JOINTS):
         e0 = scenario["gains.design_initial_error"][k]
         de0 = scenario["gains.design_initial_error_rate"][k]
         if e0 == 0.0 and de0 == 0.0:

@@ -4,14 +4,14 @@ from __future__ import annotations
 
 from typing import Any
 
+from .configuration import ARM_JOINTS
 from .control import GainSchedule
+from .errors import InvalidInputError, ScenarioError
 from .gains import GainWeights, critically_damped_gains
 from .riccati import FiniteHorizonGains, riccati_gains
 from .scenario import GAIN_SETS, Scenario
 
 __all__ = ["design_gains", "gain_report"]
-
-_JOINTS = ("pan", "tilt")
 
 
 def _weights(scenario: Scenario, joint: str) -> GainWeights:
@@ -29,17 +29,24 @@ def design_gains(scenario: Scenario, name: str) -> GainSchedule:
     """The gain set ``name`` (one of ``GAIN_SETS``) for a scenario."""
     horizon = scenario["gains.horizon"]
     per_joint = []
-    for k, joint in enumerate(_JOINTS):
+    for k, joint in enumerate(ARM_JOINTS):
         weights = _weights(scenario, joint)
         if name == "optimal":
-            per_joint.append(
-                critically_damped_gains(
+            try:
+                gains = critically_damped_gains(
                     weights,
                     horizon,
                     scenario["gains.design_initial_error"][k],
                     scenario["gains.design_initial_error_rate"][k],
                 )
-            )
+            except InvalidInputError as exc:  # name the scenario's keys
+                raise ScenarioError(
+                    f"gains.{joint}",
+                    scenario.values[f"gains.{joint}"],
+                    f"weights and tolerances with an interior optimum ({exc.valid})",
+                    exc.args[0],
+                ) from None
+            per_joint.append(gains)
         elif name == "riccati":
             per_joint.append(riccati_gains(weights))
         else:
@@ -53,7 +60,7 @@ def gain_report(scenario: Scenario) -> dict[str, Any]:
     report: dict[str, Any] = {}
     for name in GAIN_SETS:
         schedule = design_gains(scenario, name)
-        joints = zip(_JOINTS, (schedule.pan, schedule.tilt), strict=True)
+        joints = zip(ARM_JOINTS, (schedule.pan, schedule.tilt), strict=True)
         if name == "riccati_finite":
             times = [horizon * k / 10 for k in range(11)]
             report[name] = {
@@ -69,7 +76,7 @@ def gain_report(scenario: Scenario) -> dict[str, Any]:
         else:
             report[name] = {joint: {"kp": g.kp, "kv": g.kv} for joint, g in joints}
     assumptions: dict[str, Any] = {"horizon": horizon}
-    for k, joint in enumerate(_JOINTS):
+    for k, joint in enumerate(ARM_JOINTS):
         q, r = _weights(scenario, joint).matrices()
         assumptions[joint] = {
             "e_max": scenario[f"gains.{joint}.e_max"],

@@ -14,13 +14,29 @@ from typing import Any
 
 from .wheel_speeds import default_wheel_speed_profile
 
-__all__ = ["GAIN_CHOICES", "GAIN_SETS", "SCHEMA", "Key"]
+__all__ = [
+    "GAIN_CHOICES",
+    "GAIN_SETS",
+    "MAX_FRAMES",
+    "MAX_SAMPLES",
+    "MAX_TIME",
+    "MAX_WHEEL_SPEED",
+    "SCHEMA",
+    "Key",
+]
 
 #: Gain sets a run can use.
 GAIN_SETS = ("optimal", "riccati", "riccati_finite")
 #: Values of ``simulation.gains`` (and of ``--gains``).
 GAIN_CHOICES = (*GAIN_SETS, "both", "all")
 _DYNAMICS = ("pinocchio", "analytic")
+#: Longest run and latest knot [s].
+MAX_TIME = 3600.0
+#: Fastest wheel [rad/s] (100 m/s on a 0.1 m wheel: far past any platform).
+MAX_WHEEL_SPEED = 1000.0
+#: Most output samples (CSV rows) and recording frames of a run.
+MAX_SAMPLES = 1_000_000
+MAX_FRAMES = 15_000  # about 10 MB of animation.html
 _DEFAULT_PROFILE = default_wheel_speed_profile()
 
 
@@ -71,20 +87,20 @@ SCHEMA: dict[str, dict[str, Key]] = {
         ),
         "knot_times": Key(
             list(_DEFAULT_PROFILE.times),
-            "increasing times in s, starting at 0",
-            _numbers(None),
+            f"increasing times in s, starting at 0, at most {MAX_TIME:g}",
+            _numbers(None, lambda t: 0.0 <= t <= MAX_TIME),
             "numbers",
         ),
         "right_wheel_speeds": Key(
             list(_DEFAULT_PROFILE.right),
-            "one finite speed in rad/s per knot",
-            _numbers(None),
+            f"one speed per knot, |speed| <= {MAX_WHEEL_SPEED:g} rad/s",
+            _numbers(None, lambda w: abs(w) <= MAX_WHEEL_SPEED),
             "numbers",
         ),
         "left_wheel_speeds": Key(
             list(_DEFAULT_PROFILE.left),
-            "one finite speed in rad/s per knot",
-            _numbers(None),
+            f"one speed per knot, |speed| <= {MAX_WHEEL_SPEED:g} rad/s",
+            _numbers(None, lambda w: abs(w) <= MAX_WHEEL_SPEED),
             "numbers",
         ),
     },
@@ -125,8 +141,8 @@ SCHEMA: dict[str, dict[str, Key]] = {
         ),
         "duration": Key(
             10.0,
-            "a duration in s, 0 < duration <= 3600",
-            lambda v: _positive(v) and v <= 3600.0,
+            f"a duration in s, 0 < duration <= {MAX_TIME:g}",
+            lambda v: _positive(v) and v <= MAX_TIME,
         ),
         "rtol": Key(
             1e-7,

@@ -18,6 +18,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from .closed_loop import SAMPLE_FIELDS, ClosedLoop
+from .configuration import ARM_JOINTS
 from .control import ComputedTorqueController, GainSchedule
 from .errors import PointingSingularityError, ScenarioError
 from .plant import PrescribedPlatformPlant
@@ -27,7 +28,7 @@ from .robot import Robot
 from .scenario import Scenario, wheel_speed_profile
 from .scenario_gains import design_gains
 
-__all__ = ["CSV_COLUMNS", "PointingSimulation", "Run"]
+__all__ = ["CSV_COLUMNS", "PointingSimulation", "Run", "uniform_times"]
 
 #: Trajectory CSV columns, in order (SI units, radians).
 CSV_COLUMNS = (
@@ -39,7 +40,6 @@ CSV_COLUMNS = (
     "tilt_rate",
     *SAMPLE_FIELDS[5:],
 )
-_JOINTS = ("pan", "tilt")
 
 
 @dataclass
@@ -56,6 +56,8 @@ class Run:
         wall_time_s: Integration wall time [s].
         configuration: ``t -> (x, y, heading, pan, tilt)`` at any time of the
             run, from the integrator's dense output (for animations).
+        effort_limits: URDF effort limits ``{"pan": ..., "tilt": ...}`` [N m]
+            (reported against the torques; the controller does not saturate).
     """
 
     name: str
@@ -66,6 +68,7 @@ class Run:
     rhs_evaluations: int
     wall_time_s: float
     configuration: Callable[[float], np.ndarray] = field(repr=False, default=None)
+    effort_limits: dict[str, float] = field(default_factory=dict)
 
     def summary(self) -> dict[str, Any]:
         """The run's entry of ``summary.json``."""
@@ -79,21 +82,36 @@ class Run:
             },
             "time_varying_gains": self.schedule.time_varying,
             "tf": self.horizon,
-            "error_at_tf": dict(zip(_JOINTS, map(abs, self.error_at_tf), strict=True)),
+            "error_at_tf": dict(
+                zip(ARM_JOINTS, map(abs, self.error_at_tf), strict=True)
+            ),
             "max_abs_error_after_tf": {
                 j: float(np.max(np.abs(self.columns[f"{j}_error"][after])))
                 if after.any()
                 else None
-                for j in _JOINTS
+                for j in ARM_JOINTS
             },
             "peak_torque": {
-                j: float(np.max(np.abs(self.columns[f"tau_{j}"]))) for j in _JOINTS
+                j: float(np.max(np.abs(self.columns[f"tau_{j}"]))) for j in ARM_JOINTS
             },
-            "initial_torque": {j: float(self.columns[f"tau_{j}"][0]) for j in _JOINTS},
+            "initial_torque": {
+                j: float(self.columns[f"tau_{j}"][0]) for j in ARM_JOINTS
+            },
+            "effort_limit": dict(self.effort_limits),
+            "over_effort_limit": {
+                j: bool(np.max(np.abs(self.columns[f"tau_{j}"])) > limit)
+                for j, limit in self.effort_limits.items()
+            },
             "rhs_evaluations": self.rhs_evaluations,
             "wall_time_s": self.wall_time_s,
         }
         return out
+
+
+def uniform_times(duration: float, rate: float) -> np.ndarray:
+    """Times ``k / rate`` [s] for k = 0, 1, ... while ``k / rate <= duration``."""
+    count = math.floor(duration * rate + 1e-9) + 1
+    return np.arange(count) / rate
 
 
 class PointingSimulation:
@@ -104,8 +122,8 @@ class PointingSimulation:
         scenario: The resolved scenario.
 
     Raises:
-        ScenarioError: If the initial tilt is outside the joint limits or the
-            target lies on the pan axis at t = 0.
+        ScenarioError: If the initial tilt is outside the joint limits, or
+            the target lies on the pan axis or out of the tilt range at t = 0.
     """
 
     def __init__(self, robot: Robot, scenario: Scenario) -> None:
@@ -132,8 +150,11 @@ class PointingSimulation:
                 tilt0,
                 f"a tilt in [{limits.lower}, {limits.upper}] rad (URDF joint limits)",
             )
+        self.tilt_limits = (limits.lower, limits.upper)
         try:
-            pointing_reference(self.target, self.platform.state(0.0), self.pivot_height)
+            reference = pointing_reference(
+                self.target, self.platform.state(0.0), self.pivot_height
+            )
         except PointingSingularityError as exc:
             raise ScenarioError(
                 "target.position",
@@ -141,13 +162,15 @@ class PointingSimulation:
                 "a target off the pan axis",
                 str(exc),
             ) from None
+        self._check_reachable(np.zeros(1), np.array([reference.tilt]))
 
     def run(self, name: str) -> Run:
         """Simulate with gain set ``name`` (one of ``GAIN_SETS``).
 
         Raises:
             ScenarioError: If the pan axis passes through the target during
-                the run (pan undefined).
+                the run (pan undefined), or the desired tilt leaves the URDF's
+                tilt limits.
         """
         sc = self.scenario
         schedule = design_gains(sc, name)
@@ -183,8 +206,7 @@ class PointingSimulation:
             raise RuntimeError(f"integration failed ({name}): {solution.message}")
         dense = solution.sol
         rate = sc["simulation.output_rate"]
-        count = math.floor(duration * rate + 1e-9) + 1
-        times = np.linspace(0.0, (count - 1) / rate, count)
+        times = uniform_times(duration, rate)
         states = dense(times)
         rows = [loop.sample(t, *states[:, k]) for k, t in enumerate(times)]
         table = np.array(rows, dtype=float)
@@ -206,6 +228,7 @@ class PointingSimulation:
             pan, tilt, _, _ = dense(t)
             return np.array([x, y, heading, pan, tilt])
 
+        self._check_reachable(times, columns["tilt_des"])
         return Run(
             name,
             schedule,
@@ -215,4 +238,19 @@ class PointingSimulation:
             int(solution.nfev),
             wall_time,
             configuration,
+            {j: self.robot.arm_limits[j].effort for j in ARM_JOINTS},
         )
+
+    def _check_reachable(self, times: np.ndarray, tilt_des: np.ndarray) -> None:
+        """The desired tilt must stay within the URDF's tilt limits."""
+        lower, upper = self.tilt_limits
+        outside = (tilt_des < lower) | (tilt_des > upper)
+        if outside.any():
+            k = int(np.argmax(outside))
+            raise ScenarioError(
+                "target.position",
+                list(self.target),
+                f"a target the arm can point at: tilt within [{lower:g}, {upper:g}] "
+                "rad (URDF limits)",
+                f"the desired tilt is {tilt_des[k]:.4g} rad at t = {times[k]:.4g} s",
+            )

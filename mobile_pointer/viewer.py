@@ -27,7 +27,6 @@ The angle between ``ray`` and ``to_target/line`` is the pointing error.
 
 from __future__ import annotations
 
-import math
 import warnings
 from collections.abc import Callable, Sequence
 
@@ -43,7 +42,7 @@ with warnings.catch_warnings():  # meshcat imports zmq, which warns on import
 from .configuration import to_pinocchio
 from .robot import Robot
 
-__all__ = ["LINK_JOINTS", "ROOT", "PointingScene", "frame_times"]
+__all__ = ["LINK_JOINTS", "ROOT", "PointingScene"]
 
 ROOT = "mobile_pointer"
 #: Animated link node -> the Pinocchio joint whose frame it follows.
@@ -52,12 +51,6 @@ RAY_LENGTH = 3.0  # [m] beyond the arm tip
 # meshcat cylinders are along their local y axis, coal's along z.
 _Y_TO_Z = np.array([[1.0, 0, 0, 0], [0, 0, -1.0, 0], [0, 1.0, 0, 0], [0, 0, 0, 1.0]])
 _Y_TO_X = np.array([[0, 1.0, 0, 0], [-1.0, 0, 0, 0], [0, 0, 1.0, 0], [0, 0, 0, 1.0]])
-
-
-def frame_times(duration: float, frame_rate: float) -> np.ndarray:
-    """Times of the recording's frames, ``k / frame_rate`` for 0 <= t <= duration."""
-    count = math.floor(duration * frame_rate + 1e-9) + 1
-    return np.arange(count) / frame_rate
 
 
 def _material(rgba: Sequence[float], **kwargs) -> mg.MeshLambertMaterial:

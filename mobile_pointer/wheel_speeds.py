@@ -15,7 +15,10 @@ from collections.abc import Sequence
 
 from .errors import InvalidInputError, require_finite
 
-__all__ = ["WheelSpeedProfile", "default_wheel_speed_profile"]
+__all__ = ["MAX_KNOT_TIME", "WheelSpeedProfile", "default_wheel_speed_profile"]
+
+#: Latest knot [s] (a day): the platform path is tabulated up to it.
+MAX_KNOT_TIME = 86400.0
 
 
 class WheelSpeedProfile:
@@ -45,6 +48,12 @@ class WheelSpeedProfile:
         if self.times[0] != 0.0:
             raise InvalidInputError(
                 "times[0]", self.times[0], "0 (profiles start at t = 0)"
+            )
+        if self.times[-1] > MAX_KNOT_TIME:
+            raise InvalidInputError(
+                f"times[{len(self.times) - 1}]",
+                self.times[-1],
+                f"a knot time <= {MAX_KNOT_TIME:g} s",
             )
         for i in range(1, len(self.times)):
             if self.times[i] <= self.times[i - 1]:

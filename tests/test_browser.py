@@ -54,11 +54,8 @@ def browser():
 @pytest.fixture(scope="module")
 def page(browser, recording):
     path, _, _ = recording
-    requests = []
     with browser.open_page(path.as_uri()) as loaded:
-        loaded.page.on("request", lambda r: requests.append(r.url))
         loaded.wait_for([f"{MC}/robot/arm/barrel/<object>", f"{MC}/path/<object>"])
-        loaded.requests = requests
         yield loaded
 
 
@@ -74,6 +71,7 @@ def test_recording_is_small_and_self_contained(recording):
 
 def test_page_loads_without_errors_or_network(page):
     assert page.errors == []
+    assert page.requests[0].startswith("file://")  # the recorder saw the load
     assert all(u.startswith(("file://", "data:")) for u in page.requests), page.requests
 
 

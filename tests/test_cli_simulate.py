@@ -143,3 +143,57 @@ def test_gains_json():
     assert len(report["riccati_finite"]["times"]) == len(
         report["riccati_finite"]["pan"]["kp"]
     )
+
+
+@pytest.mark.parametrize(
+    ("args", "match"),
+    [
+        (["check", "--seed", "-1"], "--seed: -1 is not >= 0"),
+        (["check", "--samples", "x"], "--samples: 'x' is not an integer"),
+        (["view", "--port", "80"], "--port: 80 is not in 1024..65535"),
+    ],
+)
+def test_bad_arguments_exit_2(args, match):
+    result = _run(*args)
+    assert result.returncode == 2
+    assert match in result.stderr
+
+
+def test_out_that_is_a_file_exits_2_before_simulating(tmp_path):
+    out = tmp_path / "results"
+    out.write_text("not a folder")
+    result = _run("simulate", "--out", str(out))
+    assert result.returncode == 2
+    assert "--out" in result.stderr and "a directory" in result.stderr
+    assert out.read_text() == "not a folder"
+
+
+def test_weights_without_an_optimum_name_the_section(tmp_path):
+    config = tmp_path / "weights.toml"
+    config.write_text("[gains.pan]\nposition_weight = 1e-30\n")
+    result = _run("gains", "--config", str(config))
+    assert result.returncode == 2
+    assert "gains.pan" in result.stderr and "interior optimum" in result.stderr
+
+
+def test_rerun_with_fewer_gain_sets_removes_their_old_trajectories(tmp_path):
+    config = tmp_path / "short.toml"
+    config.write_text("[simulation]\nduration = 1.0\n")
+    out = tmp_path / "out"
+    assert _run("simulate", "--config", str(config), "--out", str(out)).returncode == 0
+    assert (out / "trajectory_riccati.csv").exists()
+    result = _run(
+        "simulate", "--config", str(config), "--out", str(out), "--gains", "optimal"
+    )
+    assert result.returncode == 0, result.stderr
+    summary = json.loads((out / "summary.json").read_text())
+    assert list(summary["runs"]) == ["optimal"]
+    assert sorted(p.name for p in out.glob("trajectory_*.csv")) == [
+        "trajectory_optimal.csv"
+    ]
+
+
+def test_torque_over_the_effort_limit_is_warned(short_run):
+    result, _ = short_run
+    assert "riccati gains: peak pan torque" in result.stderr
+    assert "exceeds the URDF effort limit" in result.stderr

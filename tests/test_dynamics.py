@@ -36,12 +36,15 @@ def test_mass_matrix_is_symmetric_positive_definite(robot):
         assert np.all(np.linalg.eigvalsh(m) > 0.0)
 
 
-def test_hand_derived_matrix_is_diagonal_as_eq_15_says(robot, params):
-    """Symmetric cross-section: no pan/tilt inertial coupling (Eq. 15)."""
+def test_no_pan_tilt_inertial_coupling_as_eq_15_says(robot, params):
+    """Symmetric cross-section: M_M is diagonal (Eq. 15), in Pinocchio's CRBA
+    as well as in the hand-derived model."""
     rng = np.random.default_rng(8)
     for q, v, a in random_states(rng, 200):
         m_pin, _ = robot.arm_dynamics(q, v, a)
-        assert abs(m_pin[0, 1]) < 1e-15
+        m_hand, _ = robot.arm_dynamics(q, v, a, method="analytic")
+        assert abs(m_pin[0, 1]) < 1e-15 * abs(m_pin[0, 0])
+        assert m_hand[0, 1] == 0.0 and m_hand[1, 0] == 0.0
 
 
 def test_torque_through_forward_dynamics_returns_the_acceleration(robot):

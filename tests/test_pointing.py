@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 import mobile_pointer as mp
@@ -41,8 +41,8 @@ def _arm_axis_angle(robot, q, target):
     tz=st.floats(-50.0, 50.0, allow_nan=False),
 )
 def test_fk_of_ik_points_at_the_target(robot, params, x, y, heading, tx, ty, tz):
-    if math.hypot(tx - x, ty - y) < 1e-3:
-        return  # on the pan axis: covered by test_target_on_pan_axis_is_refused
+    # On the pan axis: covered by test_target_on_pan_axis_is_refused.
+    assume(math.hypot(tx - x, ty - y) >= 1e-3)
     target = (tx, ty, tz)
     ref = mp.pointing_reference(target, _state(x, y, heading), params.pivot_height)
     q = np.array([x, y, heading, ref.pan, ref.tilt])
@@ -92,8 +92,7 @@ def test_derivatives_match_differences_of_a_free_state(
     params, x, y, heading, speed, yaw_rate, acc, yaw_acc, tx, ty
 ):
     """Random platform states: integrate the state by +-h exactly to 2nd order."""
-    if math.hypot(tx - x, ty - y) < 1.0:
-        return
+    assume(math.hypot(tx - x, ty - y) >= 1.0)
     target = (tx, ty, 5.0)
     h = 1e-5
 

@@ -209,3 +209,26 @@ def test_asymmetric_arm_loads_but_refuses_the_hand_model(tmp_path):
 
 def test_default_robot_satisfies_the_hand_model(robot):
     robot.require_hand_model()
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "match"),
+    [
+        ('<mass value="4.0"/>', '<mass value="nan"/>', "'arm'.*finite mass > 0"),
+        ('<mass value="4.0"/>', '<mass value="-4.0"/>', "'arm'.*finite mass > 0"),
+        (
+            '<origin xyz="0.15 0 0" rpy="0 0 0"/>\n      <mass value="4.0"/>',
+            '<origin xyz="0 0 0" rpy="0 0 0"/>\n      <mass value="4.0"/>',
+            "C = 0",
+        ),
+        (
+            '<cylinder radius="0.10" length="0.05"/>',
+            '<cylinder radius="0" length="0.05"/>',
+            "wheel_left.*R_w > 0",
+        ),
+    ],
+)
+def test_unphysical_parameters_are_named(tmp_path, old, new, match):
+    path = _edited_urdf(tmp_path, old, new)
+    with pytest.raises(mp.RobotDescriptionError, match=match):
+        mp.load_robot(path)

@@ -80,6 +80,26 @@ def test_partial_file_keeps_other_defaults(tmp_path):
             "0",
         ),
         ("target = 3", "target", "a table"),
+        ("[gains]\nhorizon = 20", "gains.horizon", "simulation.duration = 10"),
+        (
+            "[platform]\nknot_times = [0, 1e7]\nright_wheel_speeds = [0, 1]\n"
+            "left_wheel_speeds = [0, 1]",
+            "platform.knot_times",
+            "at most 3600",
+        ),
+        (
+            "[platform]\nknot_times = [0, 1]\nright_wheel_speeds = [0, 1e5]\n"
+            "left_wheel_speeds = [0, 1]",
+            "platform.right_wheel_speeds",
+            "1000 rad/s",
+        ),
+        (
+            "[simulation]\nduration = 3600\noutput_rate = 10000\n[animation]\n"
+            "frame_rate = 1",
+            "simulation.output_rate",
+            "1000000 samples",
+        ),
+        ("[simulation]\nduration = 3600", "animation.frame_rate", "15000 frames"),
     ],
 )
 def test_bad_values_name_the_key_and_the_valid_range(tmp_path, toml, key, valid):

@@ -58,9 +58,9 @@ def test_errors_at_tf_are_admissible_with_the_optimal_gains(paper):
     """Both errors <= 0.005 rad at t_f = 1 s (Table 2) — the paper's claim."""
     run = paper["optimal"]
     assert max(abs(e) for e in run.error_at_tf) <= 0.005
-    summary = run.summary()
-    assert summary["max_abs_error_after_tf"]["pan"] <= 0.005
-    assert summary["max_abs_error_after_tf"]["tilt"] <= 0.005
+    # The logged samples agree with the value at t_f (t_f is on the grid).
+    k = int(np.argmin(np.abs(run.columns["t"] - run.horizon)))
+    assert run.columns["pan_error"][k] == pytest.approx(run.error_at_tf[0], abs=1e-12)
 
 
 def test_tracking_holds_after_tf_while_the_platform_turns(paper):
@@ -185,3 +185,56 @@ def test_design_gains_for_each_set():
         58.9305, rel=1e-5
     )
     assert not design_gains(scenario, "riccati").time_varying
+
+
+def test_pan_turns_the_short_way_round(robot):
+    """Pan at -3 rad, target at azimuth +3 rad: the arm turns 0.28 rad across
+    +-pi, not 6 rad the long way (the wrapped error of Eq. 21)."""
+    azimuth = 3.0
+    scenario = resolve_scenario(
+        {
+            "platform": {
+                "knot_times": [0.0],
+                "right_wheel_speeds": [0.0],
+                "left_wheel_speeds": [0.0],
+            },
+            "target": {
+                "position": [
+                    10 * math.cos(azimuth),
+                    10 * math.sin(azimuth),
+                    robot.parameters.pivot_height,
+                ]
+            },
+            "arm": {"initial_position": [-3.0, 0.0]},
+            "simulation": {"duration": 2.0, "gains": "optimal"},
+        }
+    )
+    run = PointingSimulation(robot, scenario).run("optimal")
+    pan = run.columns["pan"]
+    assert np.max(np.abs(pan - (-3.0))) < 0.3  # never far from where it began
+    assert abs(mp.wrap_angle(pan[-1] - azimuth)) < 1e-6  # and on target
+
+
+def test_unreachable_tilt_is_a_scenario_error(robot):
+    """A target below the tilt range (through the platform) is refused."""
+    scenario = resolve_scenario({"target": {"position": [0.3, 0.0, 0.0]}})
+    with pytest.raises(mp.ScenarioError, match=r"target.position.*tilt within"):
+        PointingSimulation(robot, scenario)
+
+
+def test_torques_are_reported_against_the_urdf_effort_limits(robot, paper):
+    import xml.etree.ElementTree as ET
+
+    from mobile_pointer.robot import default_urdf_path
+
+    joints = {j.get("name"): j for j in ET.parse(default_urdf_path()).iter("joint")}
+    for run in paper.values():
+        summary = run.summary()
+        for joint in ("pan", "tilt"):
+            limit = float(joints[joint].find("limit").get("effort"))
+            assert summary["effort_limit"][joint] == limit
+            peak = np.max(np.abs(run.columns[f"tau_{joint}"]))
+            assert summary["over_effort_limit"][joint] == bool(peak > limit)
+    # The paper's point: the Riccati start exceeds what the pan motor gives.
+    assert paper["riccati"].summary()["over_effort_limit"]["pan"]
+    assert not paper["optimal"].summary()["over_effort_limit"]["pan"]
