@@ -54,6 +54,35 @@ def main() -> None:
     )
     print(f"  heading change       {math.degrees(samples[-1].heading):.1f} deg")
 
+    # Feasibility: what the wheels must give with the arm held at home.
+    torques = []
+    for s in samples[::10]:
+        vx, vy = s.velocity_in_world
+        ax, ay = s.acceleration_in_world
+        reactions = mp.platform_reactions(
+            robot,
+            np.array([s.x, s.y, s.heading, 0.0, 0.0]),
+            np.array([vx, vy, s.yaw_rate, 0.0, 0.0]),
+            np.array([ax, ay, s.yaw_acceleration]),
+            np.zeros(2),
+        )
+        torques.append(
+            (
+                abs(reactions.right_wheel_torque),
+                abs(reactions.left_wheel_torque),
+                abs(reactions.lateral_force),
+            )
+        )
+    right, left, lateral = (max(column) for column in zip(*torques, strict=True))
+    print(f"  wheel torque (R, L)  {right:.2f}, {left:.2f} N m")
+    weight = params.gravity * (
+        params.platform_mass + params.pan_link_mass + params.arm_mass
+    )
+    print(
+        f"  lateral grip needed  {lateral:.1f} N ({lateral / weight:.2f} of the "
+        "robot's weight)"
+    )
+
 
 if __name__ == "__main__":
     main()
