@@ -20,6 +20,7 @@ from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
+from scipy.integrate import solve_ivp
 
 import mobile_pointer as mp
 from mobile_pointer.closed_loop import ClosedLoop
@@ -73,9 +74,36 @@ def closed_loop(robot: mp.Robot, scenario, name: str) -> ClosedLoop:
 
 
 def right_hand_side(robot: mp.Robot, number: int) -> dict:
-    loop = closed_loop(robot, resolve_scenario({}), "optimal")
+    """One state over and over (best case), and the paper run's own calls."""
+    scenario = resolve_scenario({})
+    loop = closed_loop(robot, scenario, "optimal")
     state = np.array([0.3, 0.05, 0.1, 0.01])
-    return {"rhs_us": best_us(lambda: loop.rhs(4.3, state), number)}
+    calls = []
+
+    def recording(t, y):
+        calls.append((t, y.copy()))
+        return loop.rhs(t, y)
+
+    solve_ivp(
+        recording,
+        (0.0, scenario["simulation.duration"]),
+        [0.0] * 4,
+        method="RK45",
+        rtol=scenario["simulation.rtol"],
+        atol=scenario["simulation.atol"],
+        dense_output=True,
+    )
+
+    def replay():
+        for t, y in calls:
+            loop.rhs(t, y)
+
+    replay_us = min(timeit.repeat(replay, number=1, repeat=7)) / len(calls) * 1e6
+    return {
+        "rhs_same_state_us": best_us(lambda: loop.rhs(4.3, state), number),
+        "rhs_us": replay_us,
+        "replayed_calls": len(calls),
+    }
 
 
 def dynamics_methods(robot: mp.Robot, number: int) -> dict:
@@ -104,7 +132,7 @@ def paper_scenario(robot: mp.Robot) -> dict:
     simulation = PointingSimulation(robot, resolve_scenario({}))
     out = {}
     for name in ("optimal", "riccati"):
-        runs = [simulation.run(name) for _ in range(3)]
+        runs = [simulation.run(name) for _ in range(5)]
         out[name] = {
             "rhs_evaluations": runs[0].rhs_evaluations,
             "integration_s": min(r.wall_time_s for r in runs),
@@ -245,7 +273,9 @@ def report(r: dict) -> str:
         f"{'bare Pinocchio crba + rnea + aba [us]':48s} {b['crba_rnea_aba_us']:12.2f}",
         f"{'  crba / rnea / aba [us]':48s} "
         f"{b['crba_us']:4.2f} / {b['rnea_us']:4.2f} / {b['aba_us']:4.2f}",
-        f"{'right-hand side [us]':48s} {rhs['rhs_us']:12.2f}",
+        f"{'right-hand side, the paper run replayed [us]':48s} {rhs['rhs_us']:12.2f}",
+        f"{'  one state repeated (best case) [us]':48s} "
+        f"{rhs['rhs_same_state_us']:12.2f}",
         f"{'  ratio to bare Pinocchio (target <= 3)':48s} {rhs['ratio_to_bare']:12.2f}",
         f"{'M_M, h_M Pinocchio / analytic [us]':48s} "
         f"{dyn['pinocchio_entries_us']:5.2f} / {dyn['analytic_entries_us']:5.2f}",
