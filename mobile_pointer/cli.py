@@ -24,14 +24,21 @@ LOG = logging.getLogger("mobile_pointer")
 EXIT_OK, EXIT_FAILURE, EXIT_BAD_INPUT = 0, 1, 2
 
 
-def _positive_int(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"{value} is not >= 1")
-    return value
+def _integer(low: int, high: int | None = None) -> Callable[[str], int]:
+    """Type for argparse: an integer in low..high (exit code 2 otherwise)."""
+
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
+        if high is None and value < low:
+            raise argparse.ArgumentTypeError(f"{value} is not >= {low}")
+        if high is not None and not low <= value <= high:
+            raise argparse.ArgumentTypeError(f"{value} is not in {low}..{high}")
+        return value
+
+    return parse
 
 
 def _emit(document: dict[str, Any], as_json: bool, text: Callable[[], str]) -> None:
@@ -165,23 +172,6 @@ def _cmd_view(args: argparse.Namespace) -> int:
     )
 
 
-def _seed(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"{value} is not >= 0")
-    return value
-
-
-def _port(text: str) -> int:
-    value = _positive_int(text)
-    if not 1024 <= value <= 65535:
-        raise argparse.ArgumentTypeError(f"{value} is not in 1024..65535")
-    return value
-
-
 def _cmd_gains(args: argparse.Namespace) -> int:
     from .scenario_gains import gain_report
 
@@ -264,7 +254,7 @@ def _parser() -> argparse.ArgumentParser:
     )
     view.add_argument(
         "--port",
-        type=_port,
+        type=_integer(1024, 65535),
         default=7000,
         help="web port (default 7000; the next free one if taken)",
     )
@@ -283,12 +273,12 @@ def _parser() -> argparse.ArgumentParser:
     )
     check.add_argument(
         "--samples",
-        type=_positive_int,
+        type=_integer(1),
         default=1000,
         help="number of random states (default 1000)",
     )
     check.add_argument(
-        "--seed", type=_seed, default=0, help="random seed, >= 0 (default 0)"
+        "--seed", type=_integer(0), default=0, help="random seed, >= 0 (default 0)"
     )
     check.add_argument(
         "--urdf", default=None, help="URDF file (default: the package's)"

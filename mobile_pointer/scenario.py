@@ -182,22 +182,17 @@ def _cross_checks(scenario: Scenario) -> None:
             f"t_f <= simulation.duration = {duration:g} s (the errors "
             "at t_f must be simulated)",
         )
-    samples = duration * scenario["simulation.output_rate"]
-    if samples > MAX_SAMPLES:
-        raise ScenarioError(
-            "simulation.output_rate",
-            scenario["simulation.output_rate"],
-            f"<= {MAX_SAMPLES / duration:g} Hz for a {duration:g} s run "
-            f"(at most {MAX_SAMPLES} samples)",
-        )
-    frames = duration * scenario["animation.frame_rate"]
-    if frames > MAX_FRAMES:
-        raise ScenarioError(
-            "animation.frame_rate",
-            scenario["animation.frame_rate"],
-            f"<= {MAX_FRAMES / duration:g} frames/s for a {duration:g} s "
-            f"run (at most {MAX_FRAMES} frames, about 10 MB)",
-        )
+    for key, most, unit, what in (
+        ("simulation.output_rate", MAX_SAMPLES, "Hz", "samples"),
+        ("animation.frame_rate", MAX_FRAMES, "frames/s", "frames, about 10 MB"),
+    ):
+        if duration * scenario[key] > most:
+            raise ScenarioError(
+                key,
+                scenario[key],
+                f"<= {most / duration:g} {unit} for a {duration:g} s "
+                f"run (at most {most} {what})",
+            )
     for k, joint in enumerate(ARM_JOINTS):
         e0 = scenario["gains.design_initial_error"][k]
         de0 = scenario["gains.design_initial_error_rate"][k]
