@@ -16,7 +16,8 @@ from collections.abc import Callable, Sequence
 from typing import Any
 
 from .configuration import ARM_JOINTS
-from .errors import InvalidInputError, MobilePointerError
+from .errors import MobilePointerError
+from .reports import gains_text, simulate_text
 
 __all__ = ["main"]
 
@@ -73,19 +74,15 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
     from pathlib import Path
 
     from .plots import save_figures
-    from .results import summary_document, write_results
+    from .results import check_output_folder, summary_document, write_results
     from .robot import load_robot
+    from .scenario import require_output_limits
     from .simulation import PointingSimulation
 
     out = Path(args.out)
-    if out.exists() and not out.is_dir():
-        raise InvalidInputError(
-            "--out",
-            str(out),
-            "a directory, or a path where one can be created",
-            "it is a file",
-        )
+    check_output_folder(out)
     scenario = _scenario(args)
+    require_output_limits(scenario)
     robot = load_robot(args.urdf)
     simulation = PointingSimulation(robot, scenario)
     runs = {}
@@ -130,35 +127,18 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
     written = write_results(out, document, runs, writers)
     for path in written:
         print(f"wrote {path}", file=sys.stderr)
-    _emit(document, args.json, lambda: _simulate_text(document, out))
+    _emit(document, args.json, lambda: simulate_text(document, out))
     return EXIT_OK
-
-
-def _simulate_text(document: dict[str, Any], out) -> str:
-    lines = [
-        f"{'gains':16s} {'|e(t_f)| pan':>13s} {'tilt':>10s} "
-        f"{'peak tau pan':>13s} {'tilt':>8s}  [rad, N m]"
-    ]
-    for name, run in document["runs"].items():
-        e, tau = run["error_at_tf"], run["peak_torque"]
-        lines.append(
-            f"{name:16s} {e['pan']:13.3e} {e['tilt']:10.3e} "
-            f"{tau['pan']:13.2f} {tau['tilt']:8.2f}"
-        )
-    lines.append(
-        f"Results and figures in {out}/ (open {out}/animation.html in a browser)"
-        if (out / "animation.html").exists()
-        else f"Results and figures in {out}/"
-    )
-    return "\n".join(lines)
 
 
 def _cmd_view(args: argparse.Namespace) -> int:
     from .live import live_view
     from .robot import load_robot
+    from .scenario import require_output_limits
     from .simulation import PointingSimulation
 
     scenario = _scenario(args, override_gains=False)
+    require_output_limits(scenario)
     name = args.gains or scenario["animation.gains"]
     robot = load_robot(args.urdf)
     print(f"simulating with the {name} gains ...", file=sys.stderr)
@@ -176,33 +156,8 @@ def _cmd_gains(args: argparse.Namespace) -> int:
     from .scenario_gains import gain_report
 
     report = gain_report(_scenario(args))
-    _emit(report, args.json, lambda: _gains_text(report))
+    _emit(report, args.json, lambda: gains_text(report))
     return EXIT_OK
-
-
-def _gains_text(report: dict[str, Any]) -> str:
-    finite = report["riccati_finite"]
-    lines = [
-        "Gains (cf. Table 3)",
-        f"{'':6s} {'':3s} {'optimal':>16s} {'Riccati':>16s} {'Riccati, t_f':>16s}",
-        f"{'':6s} {'':3s} {'':>16s} {'(t_f = inf)':>16s} {'(at t = 0)':>16s}",
-    ]
-    for joint in ARM_JOINTS:
-        for gain in ("kp", "kv"):
-            lines.append(
-                f"{joint:6s} {gain:3s} {report['optimal'][joint][gain]:16.10g} "
-                f"{report['riccati'][joint][gain]:16.10g} "
-                f"{finite[joint][gain][0]:16.10g}"
-            )
-    horizon = report["assumptions"]["horizon"]
-    pan = report["assumptions"]["pan"]
-    lines.append(
-        f"Assumptions: t_f = {horizon:g} s, e_max = {pan['e_max']:g} rad, "
-        f"e_rate_max = {pan['e_rate_max']:g} rad/s, design initial error "
-        f"{pan['design_initial_error']:.6g} rad at rate "
-        f"{pan['design_initial_error_rate']:g} rad/s (pan; --json for all)"
-    )
-    return "\n".join(lines)
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -273,9 +228,9 @@ def _parser() -> argparse.ArgumentParser:
     )
     check.add_argument(
         "--samples",
-        type=_integer(1),
+        type=_integer(1, 1_000_000),
         default=1000,
-        help="number of random states (default 1000)",
+        help="number of random states, 1..1000000 (default 1000)",
     )
     check.add_argument(
         "--seed", type=_integer(0), default=0, help="random seed, >= 0 (default 0)"

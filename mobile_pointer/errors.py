@@ -34,12 +34,14 @@ class InvalidInputError(MobilePointerError, ValueError):
         name: Name of the offending input (argument, field or scenario key).
         value: The value that was given.
         valid: Human-readable description of the accepted values.
+        detail: What was found, if it helps (may be empty).
     """
 
     def __init__(self, name: str, value: Any, valid: str, detail: str = "") -> None:
         self.name = name
         self.value = value
         self.valid = valid
+        self.detail = detail
         message = f"{name} = {value!r} is invalid; expected {valid}"
         if detail:
             message += f" ({detail})"

@@ -155,7 +155,11 @@ def read_parameters(model: pin.Model, urdf: yourdfpy.URDF) -> RobotParameters:
 
 
 def _require_physical(link: str, body: pin.Inertia) -> None:
-    """A rigid body with positive mass and positive principal inertias."""
+    """A rigid body with positive mass and non-negative principal inertias.
+
+    A zero principal inertia is allowed: the paper's thin arm has none about
+    its axis.
+    """
     if not (math.isfinite(body.mass) and body.mass > 0.0):
         raise RobotDescriptionError(
             f"link '{link}'",
@@ -163,10 +167,11 @@ def _require_physical(link: str, body: pin.Inertia) -> None:
             "(urdfdom drops an <inertial> it cannot parse, e.g. one with nan)",
         )
     moments = np.linalg.eigvalsh(body.inertia)
-    if not (np.all(np.isfinite(moments)) and moments.min() > 0.0):
+    if not (np.all(np.isfinite(moments)) and moments.min() >= -1e-15):
         raise RobotDescriptionError(
             f"link '{link}'",
-            f"principal inertias {moments.tolist()} kg m^2; expected finite values > 0",
+            f"principal inertias {moments.tolist()} kg m^2; expected finite "
+            "values >= 0",
         )
 
 
@@ -222,12 +227,24 @@ def joint_limits(urdf: yourdfpy.URDF, name: str) -> JointLimits:
             f"joint '{name}'", "needs effort and velocity limits"
         )
     continuous = joint.type == "continuous"
-    return JointLimits(
+    limits = JointLimits(
         lower=-math.inf if continuous else float(limit.lower),
         upper=math.inf if continuous else float(limit.upper),
         velocity=float(limit.velocity),
         effort=float(limit.effort),
     )
+    if not (limits.velocity > 0.0 and limits.effort > 0.0):
+        raise RobotDescriptionError(
+            f"joint '{name}'",
+            f"velocity {limits.velocity} and effort {limits.effort} limits must be > 0",
+        )
+    if not continuous and not limits.lower < limits.upper:
+        raise RobotDescriptionError(
+            f"joint '{name}'",
+            f"lower limit {limits.lower} rad must be below the "
+            f"upper limit {limits.upper} rad",
+        )
+    return limits
 
 
 def hand_model_problem(model: pin.Model) -> ModelAssumptionError | None:

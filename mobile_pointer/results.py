@@ -1,9 +1,10 @@
-"""Writing a simulation's results: all files, or none.
+"""Writing a simulation's results: never half-written.
 
-Every file is first written into a staging directory beside the output
-directory; only when all of them are complete are they moved into place
-(``os.replace``, atomic per file). A failure on the way leaves the output
-directory as it was.
+Every file is first written into a staging directory; only when all of them
+are complete, and every name is known to be free or a file, are they moved
+into place (``os.replace``, atomic per file). A failure before that leaves
+the output directory as it was; the output folder is checked before any
+work starts (:func:`check_output_folder`).
 """
 
 from __future__ import annotations
@@ -18,9 +19,10 @@ from pathlib import Path
 from typing import Any
 
 from .configuration import ARM_JOINTS
+from .errors import InvalidInputError
 from .simulation import CSV_COLUMNS, Run
 
-__all__ = ["summary_document", "write_csv", "write_results"]
+__all__ = ["check_output_folder", "summary_document", "write_csv", "write_results"]
 
 
 def summary_document(
@@ -34,17 +36,18 @@ def summary_document(
     if "optimal" in runs and "riccati" in runs:
         optimal, riccati = runs["optimal"].summary(), runs["riccati"].summary()
         document["comparison"] = {
-            "initial_torque_ratio_riccati_to_optimal": {
-                joint: abs(riccati["initial_torque"][joint])
-                / abs(optimal["initial_torque"][joint])
+            f"{key}_ratio_riccati_to_optimal": {
+                joint: _ratio(riccati[key][joint], optimal[key][joint])
                 for joint in ARM_JOINTS
-            },
-            "peak_torque_ratio_riccati_to_optimal": {
-                joint: riccati["peak_torque"][joint] / optimal["peak_torque"][joint]
-                for joint in ARM_JOINTS
-            },
+            }
+            for key in ("initial_torque", "peak_torque")
         }
     return document
+
+
+def _ratio(numerator: float, denominator: float) -> float | None:
+    """|numerator / denominator|, or None (JSON null) for a zero denominator."""
+    return abs(numerator / denominator) if denominator != 0.0 else None
 
 
 def write_csv(run: Run, path: Path) -> None:
@@ -55,6 +58,33 @@ def write_csv(run: Run, path: Path) -> None:
         columns = [run.columns[name] for name in CSV_COLUMNS]
         for row in zip(*columns, strict=True):
             writer.writerow([repr(float(v)) for v in row])
+
+
+def check_output_folder(out_dir: Path) -> None:
+    """Fail early, before any work, if results could not be written.
+
+    ``out_dir`` must be a writable directory, or not exist under a writable
+    directory (it is then created when the results are written). Nothing is
+    left behind here (a probe directory is created and removed).
+
+    Raises:
+        InvalidInputError: Naming ``--out`` and what is wrong.
+    """
+    out_dir = Path(out_dir)
+    existing = out_dir
+    while not existing.exists():
+        if existing.parent == existing:
+            break
+        existing = existing.parent
+    valid = "a writable directory, or a new path under one"
+    if not existing.is_dir():
+        raise InvalidInputError("--out", str(out_dir), valid, f"{existing} is a file")
+    try:  # the only sure test of writability: write (and remove) something
+        shutil.rmtree(tempfile.mkdtemp(prefix=".probe-", dir=existing))
+    except OSError as exc:
+        raise InvalidInputError(
+            "--out", str(out_dir), valid, f"cannot write in {existing}: {exc.strerror}"
+        ) from None
 
 
 def write_results(
@@ -79,10 +109,12 @@ def write_results(
         The final paths of the files written.
     """
     out_dir = Path(out_dir)
+    check_output_folder(out_dir)
     out_dir.parent.mkdir(parents=True, exist_ok=True)
-    staging = Path(
-        tempfile.mkdtemp(prefix=f".{out_dir.name}.partial-", dir=out_dir.parent)
-    )
+    # Stage inside the folder if it exists (same file system, and it is the
+    # place we know is writable), else beside it.
+    home = out_dir if out_dir.is_dir() else out_dir.parent
+    staging = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.partial-", dir=home))
     try:
         (staging / "summary.json").write_text(
             json.dumps(document, indent=2, allow_nan=False) + "\n", encoding="utf-8"
@@ -92,6 +124,14 @@ def write_results(
         for writer in extra_writers:
             writer(staging)
         out_dir.mkdir(exist_ok=True)
+        for item in staging.iterdir():  # check every name before moving any
+            if (out_dir / item.name).is_dir():
+                raise InvalidInputError(
+                    "--out",
+                    str(out_dir),
+                    "a folder where the result names are free or files",
+                    f"{out_dir / item.name} is a directory",
+                )
         written = []
         for item in sorted(staging.iterdir()):
             target = out_dir / item.name

@@ -90,14 +90,19 @@ class Robot:
         self.urdf_path = Path(urdf_path)
         self.urdf = _load_yourdfpy(self.urdf_path)
         _check_structure(self.urdf)
-        self.model = pin.buildModelFromUrdf(str(self.urdf_path))
+        self.arm_limits = {name: joint_limits(self.urdf, name) for name in ARM_JOINTS}
+        try:  # Pinocchio and coal raise bare ValueErrors naming no element
+            self.model = pin.buildModelFromUrdf(str(self.urdf_path))
+            self.visual_model = pin.buildGeomFromUrdf(
+                self.model, str(self.urdf_path), pin.GeometryType.VISUAL
+            )
+        except (ValueError, RuntimeError) as exc:
+            raise RobotDescriptionError(
+                str(self.urdf_path), f"Pinocchio cannot build it: {exc}"
+            ) from None
         self.data = self.model.createData()
-        self.visual_model = pin.buildGeomFromUrdf(
-            self.model, str(self.urdf_path), pin.GeometryType.VISUAL
-        )
         self.tip_frame_id = self.model.getFrameId("arm_tip")
         self.parameters = read_parameters(self.model, self.urdf)
-        self.arm_limits = {name: joint_limits(self.urdf, name) for name in ARM_JOINTS}
         self._model_assumption_problem = hand_model_problem(self.model)
         self._arm_dynamics: dict[str, object] = {}
 

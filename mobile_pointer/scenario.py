@@ -37,6 +37,7 @@ __all__ = [
     "GAIN_SETS",
     "Scenario",
     "load_scenario",
+    "require_output_limits",
     "resolve_scenario",
     "wheel_speed_profile",
 ]
@@ -165,6 +166,12 @@ def _cross_checks(scenario: Scenario) -> None:
     try:
         wheel_speed_profile(scenario)
     except InvalidInputError as exc:  # name the scenario key, not the argument
+        if exc.name == "wheel speed knots":  # the counts: blame the times
+            raise ScenarioError(
+                "platform.knot_times",
+                list(times),
+                "at least one knot time, starting at 0",
+            ) from None
         names = {
             "times": "platform.knot_times",
             "right": "platform.right_wheel_speeds",
@@ -182,17 +189,6 @@ def _cross_checks(scenario: Scenario) -> None:
             f"t_f <= simulation.duration = {duration:g} s (the errors "
             "at t_f must be simulated)",
         )
-    for key, most, unit, what in (
-        ("simulation.output_rate", MAX_SAMPLES, "Hz", "samples"),
-        ("animation.frame_rate", MAX_FRAMES, "frames/s", "frames, about 10 MB"),
-    ):
-        if duration * scenario[key] > most:
-            raise ScenarioError(
-                key,
-                scenario[key],
-                f"<= {most / duration:g} {unit} for a {duration:g} s "
-                f"run (at most {most} {what})",
-            )
     for k, joint in enumerate(ARM_JOINTS):
         e0 = scenario["gains.design_initial_error"][k]
         de0 = scenario["gains.design_initial_error_rate"][k]
@@ -202,6 +198,36 @@ def _cross_checks(scenario: Scenario) -> None:
                 e0,
                 f"a non-zero {joint} error when its rate is 0 "
                 "(J would vanish for every gain)",
+            )
+
+
+def require_output_limits(scenario: Scenario, animation: bool = True) -> None:
+    """Refuse runs whose outputs would be unreasonably large.
+
+    Called by the commands that write a trajectory and a recording
+    (``simulate``, ``view``), before they simulate.
+
+    Args:
+        scenario: The resolved scenario.
+        animation: Also check the recording's frame count.
+
+    Raises:
+        ScenarioError: If the CSV would exceed ``MAX_SAMPLES`` rows, or the
+            recording ``MAX_FRAMES`` frames.
+    """
+    duration = scenario["simulation.duration"]
+    limits = [("simulation.output_rate", MAX_SAMPLES, "Hz", "samples")]
+    if animation:
+        limits.append(
+            ("animation.frame_rate", MAX_FRAMES, "frames/s", "frames, about 10 MB")
+        )
+    for key, most, unit, what in limits:
+        if duration * scenario[key] > most:
+            raise ScenarioError(
+                key,
+                scenario[key],
+                f"<= {most / duration:g} {unit} for a {duration:g} s "
+                f"run (at most {most} {what})",
             )
 
 

@@ -42,9 +42,9 @@ def design_gains(scenario: Scenario, name: str) -> GainSchedule:
             except InvalidInputError as exc:  # name the scenario's keys
                 raise ScenarioError(
                     f"gains.{joint}",
-                    scenario.values[f"gains.{joint}"],
-                    f"weights and tolerances with an interior optimum ({exc.valid})",
-                    exc.args[0],
+                    dict(scenario.values[f"gains.{joint}"]),
+                    f"weights and tolerances with an interior optimum, {exc.valid}",
+                    exc.detail,
                 ) from None
             per_joint.append(gains)
         elif name == "riccati":

@@ -34,6 +34,10 @@ _DYNAMICS = ("pinocchio", "analytic")
 MAX_TIME = 3600.0
 #: Fastest wheel [rad/s] (100 m/s on a 0.1 m wheel: far past any platform).
 MAX_WHEEL_SPEED = 1000.0
+#: Largest distance from the world origin [m] (target, start pose).
+MAX_DISTANCE = 1e6
+#: Fastest initial arm rate [rad/s].
+MAX_ARM_RATE = 100.0
 #: Most output samples (CSV rows) and recording frames of a run.
 MAX_SAMPLES = 1_000_000
 MAX_FRAMES = 15_000  # about 10 MB of animation.html
@@ -47,7 +51,7 @@ class Key:
     default: Any
     valid: str
     check: Callable[[Any], bool]
-    kind: str = "number"  # number | numbers | text | integer
+    kind: str = "number"  # number | numbers | text
 
 
 def _numbers(count: int | None, check: Callable[[float], bool] = math.isfinite):
@@ -61,11 +65,24 @@ def _positive(x: float) -> bool:
     return math.isfinite(x) and x > 0.0
 
 
+def _within(low: float, high: float) -> Callable[[float], bool]:
+    return lambda x: low <= x <= high
+
+
+def _magnitude(most: float) -> Callable[[float], bool]:
+    return lambda x: abs(x) <= most
+
+
+# Bounds keep every derived quantity finite (Q = weight / tolerance^2, the
+# Riccati solution, the integrator's steps): far beyond any real robot.
+_WEIGHT = _within(1e-6, 1e6)
 _JOINT_GAIN_KEYS = {
-    "e_max": Key(0.005, "an admissible error > 0 rad", _positive),
-    "e_rate_max": Key(0.01, "an admissible error rate > 0 rad/s", _positive),
-    "rate_weight": Key(1.0, "a weight > 0", _positive),
-    "input_weight": Key(1.0, "a weight > 0", _positive),
+    "e_max": Key(0.005, "an admissible error in [1e-6, 10] rad", _within(1e-6, 10.0)),
+    "e_rate_max": Key(
+        0.01, "an admissible error rate in [1e-6, 100] rad/s", _within(1e-6, 100.0)
+    ),
+    "rate_weight": Key(1.0, "a weight in [1e-6, 1e6]", _WEIGHT),
+    "input_weight": Key(1.0, "a weight in [1e-6, 1e6]", _WEIGHT),
 }
 
 #: The schema: section -> key -> _Key. Values in SI units, angles in radians.
@@ -73,16 +90,21 @@ SCHEMA: dict[str, dict[str, Key]] = {
     "target": {
         "position": Key(
             [100.0, 100.0, 10.0],
-            "3 finite numbers (x, y, z) in m",
-            _numbers(3),
+            f"3 numbers (x, y, z), each within +-{MAX_DISTANCE:g} m",
+            _numbers(3, _magnitude(MAX_DISTANCE)),
             "numbers",
         ),
     },
     "platform": {
         "initial_pose": Key(
             [0.0, 0.0, 0.0],
-            "3 finite numbers (x [m], y [m], heading [rad])",
-            _numbers(3),
+            f"3 numbers (x, y within +-{MAX_DISTANCE:g} m, heading within +-1000 rad)",
+            lambda v: (
+                len(v) == 3
+                and abs(v[0]) <= MAX_DISTANCE
+                and abs(v[1]) <= MAX_DISTANCE
+                and abs(v[2]) <= 1000.0
+            ),
             "numbers",
         ),
         "knot_times": Key(
@@ -106,34 +128,43 @@ SCHEMA: dict[str, dict[str, Key]] = {
     },
     "arm": {
         "initial_position": Key(
-            [0.0, 0.0], "2 finite angles (pan, tilt) in rad", _numbers(2), "numbers"
+            [0.0, 0.0],
+            "2 angles (pan, tilt) within +-1000 rad",
+            _numbers(2, _magnitude(1000.0)),
+            "numbers",
         ),
         "initial_velocity": Key(
-            [0.0, 0.0], "2 finite rates in rad/s", _numbers(2), "numbers"
+            [0.0, 0.0],
+            f"2 rates within +-{MAX_ARM_RATE:g} rad/s",
+            _numbers(2, _magnitude(MAX_ARM_RATE)),
+            "numbers",
         ),
         "controller_model": Key(
             "pinocchio", f"one of {_DYNAMICS}", lambda v: v in _DYNAMICS, "text"
         ),
     },
     "gains": {
-        "horizon": Key(1.0, "t_f > 0 s", _positive),
+        "horizon": Key(1.0, f"t_f in [0.01, {MAX_TIME:g}] s", _within(0.01, MAX_TIME)),
         "design_initial_error": Key(
             [math.pi, math.pi],
-            "2 finite errors in rad, not both zero with a zero rate",
-            _numbers(2),
+            "2 errors, each 0 or 1e-6 <= |e| <= 10 rad, not 0 with a zero rate",
+            _numbers(2, lambda e: e == 0.0 or 1e-6 <= abs(e) <= 10.0),
             "numbers",
         ),
         "design_initial_error_rate": Key(
-            [0.0, 0.0], "2 finite rates in rad/s", _numbers(2), "numbers"
+            [0.0, 0.0],
+            f"2 rates, each 0 or 1e-6 <= |rate| <= {MAX_ARM_RATE:g} rad/s",
+            _numbers(2, lambda r: r == 0.0 or 1e-6 <= abs(r) <= MAX_ARM_RATE),
+            "numbers",
         ),
     },
     "gains.pan": {
         **_JOINT_GAIN_KEYS,
-        "position_weight": Key(3.0, "a weight > 0", _positive),
+        "position_weight": Key(3.0, "a weight in [1e-6, 1e6]", _WEIGHT),
     },
     "gains.tilt": {
         **_JOINT_GAIN_KEYS,
-        "position_weight": Key(2.0, "a weight > 0", _positive),
+        "position_weight": Key(2.0, "a weight in [1e-6, 1e6]", _WEIGHT),
     },
     "simulation": {
         "gains": Key(

@@ -40,6 +40,7 @@ with warnings.catch_warnings():  # meshcat imports zmq, which warns on import
     from meshcat.animation import Animation
 
 from .configuration import to_pinocchio
+from .errors import RobotDescriptionError
 from .robot import Robot
 
 __all__ = ["LINK_JOINTS", "ROOT", "PointingScene"]
@@ -96,22 +97,46 @@ class PointingScene:
         return cls(robot, target, np.column_stack([run.columns["x"], run.columns["y"]]))
 
     def visuals(self) -> list[tuple[str, mg.Geometry, np.ndarray, Sequence[float]]]:
-        """``(node, geometry, placement in the link frame, rgba)`` per visual."""
-        names_by_link = {
-            link: [v.name for v in self.robot.urdf.link_map[link].visuals]
-            for link in LINK_JOINTS
-        }
+        """``(node, geometry, placement in the node frame, rgba)`` per visual.
+
+        Visuals of a link fixed to an animated link (``arm_tip`` to ``arm``)
+        go under that link's node, named ``<their link>_<visual>``; visuals of
+        ``world`` under ``mobile_pointer/world``.
+
+        Raises:
+            RobotDescriptionError: For a visual on a platform carriage, or a
+                shape other than a box, cylinder or sphere.
+        """
         link_of_joint = {jid: link for link, jid in self._joint_ids.items()}
-        counters = dict.fromkeys(LINK_JOINTS, 0)
+        counters: dict[str, int] = {}
         out = []
         for obj in self.robot.visual_model.geometryObjects:
-            link = link_of_joint[obj.parentJoint]
-            index = counters[link]
-            counters[link] += 1
-            name = names_by_link[link][index] or f"visual_{index}"
-            shape, correction = self._shape(obj.geometry)
-            placement = obj.placement.homogeneous @ correction
-            out.append((f"{ROOT}/robot/{link}/{name}", shape, placement, obj.meshColor))
+            frame = self.model.frames[obj.parentFrame].name
+            index = counters.get(frame, 0)
+            counters[frame] = index + 1
+            names = [v.name for v in self.robot.urdf.link_map[frame].visuals]
+            name = (names[index] if index < len(names) else None) or f"visual_{index}"
+            if obj.parentJoint == 0:
+                node = f"{ROOT}/world/{name}"
+            elif obj.parentJoint in link_of_joint:
+                link = link_of_joint[obj.parentJoint]
+                label = name if frame == link else f"{frame}_{name}"
+                node = f"{ROOT}/robot/{link}/{label}"
+            else:
+                raise RobotDescriptionError(
+                    f"link '{frame}' visual '{name}'",
+                    "not drawn: visuals belong on world, platform, pan_link, arm "
+                    "or links fixed to them",
+                )
+            try:
+                shape, correction = self._shape(obj.geometry)
+            except ValueError as exc:
+                raise RobotDescriptionError(
+                    f"link '{frame}' visual '{name}'", str(exc)
+                ) from None
+            out.append(
+                (node, shape, obj.placement.homogeneous @ correction, obj.meshColor)
+            )
         return out
 
     @staticmethod

@@ -75,11 +75,6 @@ class WheelSpeedProfile:
                 )
             )
 
-    @property
-    def end_time(self) -> float:
-        """Time of the last knot [s]; speeds are constant afterwards."""
-        return self.times[-1]
-
     def evaluate(self, t: float) -> tuple[tuple[float, float], ...]:
         """Wheel angles, speeds and accelerations at time t.
 

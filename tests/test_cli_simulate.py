@@ -57,7 +57,10 @@ def test_simulate_writes_every_output(short_run):
         "states.png",
         "torques.png",
         "errors.png",
+        "animation.html",
     } <= names
+    assert (out / "animation.html").stat().st_size <= 3 * 1024 * 1024
+    assert "MeshCat.Viewer" in (out / "animation.html").read_text()
     assert not any(name.startswith(".") for name in names)  # no staging left
     assert not any(p.name.startswith(".out.partial") for p in out.parent.iterdir())
 
@@ -164,13 +167,16 @@ def test_out_that_is_a_file_exits_2_before_simulating(tmp_path):
     out.write_text("not a folder")
     result = _run("simulate", "--out", str(out))
     assert result.returncode == 2
-    assert "--out" in result.stderr and "a directory" in result.stderr
+    assert "--out" in result.stderr and "is a file" in result.stderr
     assert out.read_text() == "not a folder"
 
 
 def test_weights_without_an_optimum_name_the_section(tmp_path):
     config = tmp_path / "weights.toml"
-    config.write_text("[gains.pan]\nposition_weight = 1e-30\n")
+    config.write_text(
+        "[gains.pan]\nposition_weight = 1e-6\ne_max = 10\n"
+        "rate_weight = 1e6\ne_rate_max = 1e-6\n"
+    )
     result = _run("gains", "--config", str(config))
     assert result.returncode == 2
     assert "gains.pan" in result.stderr and "interior optimum" in result.stderr
@@ -197,3 +203,51 @@ def test_torque_over_the_effort_limit_is_warned(short_run):
     result, _ = short_run
     assert "riccati gains: peak pan torque" in result.stderr
     assert "exceeds the URDF effort limit" in result.stderr
+
+
+def test_out_under_a_file_exits_2(tmp_path):
+    blocker = tmp_path / "file"
+    blocker.write_text("x")
+    result = _run("simulate", "--out", str(blocker / "sub"))
+    assert result.returncode == 2
+    assert "is a file" in result.stderr
+
+
+def test_result_name_taken_by_a_directory_exits_2_and_moves_nothing(tmp_path):
+    config = tmp_path / "short.toml"
+    config.write_text("[simulation]\nduration = 1.0\ngains = 'optimal'\n")
+    out = tmp_path / "out"
+    (out / "summary.json").mkdir(parents=True)
+    result = _run("simulate", "--config", str(config), "--out", str(out))
+    assert result.returncode == 2
+    assert "summary.json is a directory" in result.stderr
+    assert [p.name for p in out.iterdir()] == ["summary.json"]
+
+
+def test_arm_starting_on_target_has_no_torque_ratio(tmp_path):
+    """Platform at rest, arm already on target: zero initial torques, so the
+    Riccati/optimal ratio is undefined (null), not a crash."""
+    config = tmp_path / "on_target.toml"
+    config.write_text(
+        "[target]\nposition = [100.0, 100.0, 0.45]\n"
+        "[arm]\ninitial_position = [0.7853981633974483, 0.0]\n"
+        "[simulation]\nduration = 1.0\n"
+    )
+    result = _run(
+        "simulate", "--config", str(config), "--out", str(tmp_path / "o"), "--json"
+    )
+    assert result.returncode == 0, result.stderr
+    ratios = json.loads(result.stdout)["comparison"][
+        "initial_torque_ratio_riccati_to_optimal"
+    ]
+    assert ratios["pan"] is None
+
+
+def test_output_limits_stop_simulate_but_not_gains(tmp_path):
+    config = tmp_path / "long.toml"
+    config.write_text("[simulation]\nduration = 3600\n")
+    assert _run("gains", "--config", str(config)).returncode == 0
+    result = _run("simulate", "--config", str(config), "--out", str(tmp_path / "o"))
+    assert result.returncode == 2
+    assert "animation.frame_rate" in result.stderr and "15000 frames" in result.stderr
+    assert not (tmp_path / "o").exists()

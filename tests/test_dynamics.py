@@ -10,8 +10,7 @@ from scipy.integrate import solve_ivp
 from states import random_states
 
 import mobile_pointer as mp
-from mobile_pointer.dynamics import hand_derived_terms
-from mobile_pointer.path_state import PathState, path_state_from_world
+from mobile_pointer.path_state import path_state_from_world
 from mobile_pointer.plant import PrescribedPlatformPlant
 
 
@@ -44,7 +43,7 @@ def test_no_pan_tilt_inertial_coupling_as_eq_15_says(robot, params):
         m_pin, _ = robot.arm_dynamics(q, v, a)
         m_hand, _ = robot.arm_dynamics(q, v, a, method="analytic")
         assert abs(m_pin[0, 1]) < 1e-15 * abs(m_pin[0, 0])
-        assert m_hand[0, 1] == 0.0 and m_hand[1, 0] == 0.0
+        np.testing.assert_allclose(m_hand, m_pin, atol=1e-15)
 
 
 def test_torque_through_forward_dynamics_returns_the_acceleration(robot):
@@ -114,14 +113,6 @@ def test_kinetic_energy_from_terms_matches_pinocchio(robot, params):
             robot.model, robot.data, robot.pinocchio_configuration(q), v
         )
         assert 0.5 * v[3:] @ m @ v[3:] == pytest.approx(kinetic, rel=1e-12)
-
-
-def test_hand_derived_terms_sum_to_the_matrices(params):
-    state = PathState(0.3, -1.2, 0.7, 2.0, 0.5, 1.5, -0.8, 0.9, -2.0)
-    terms = hand_derived_terms(params, state)
-    m, h = terms.matrices()
-    assert h[0] == sum(terms.h_pan.values())
-    assert m[1, 1] == terms.m22
 
 
 def test_side_slip_is_refused_by_the_hand_model(robot):

@@ -155,3 +155,33 @@ def test_lagrange_in_path_coordinates_misses_the_lateral_momentum(robot, default
 def test_bad_arm_acceleration_is_named(robot):
     with pytest.raises(mp.InvalidInputError, match="arm_acceleration"):
         platform_reactions(robot, np.zeros(5), np.zeros(5), np.zeros(3), [0.0])
+
+
+def test_default_path_feasibility_numbers(robot, params, default_path):
+    """The documented peaks, against their closed forms: a smoothstep speed
+    change dv over T peaks at 15/8 dv/T; at that instant (straight line, arm
+    at home) each wheel pushes half of M_total a."""
+    samples = [default_path.state(t) for t in np.linspace(0.0, 12.0, 24001)]
+    peak_acc = max(abs(s.acceleration) for s in samples)
+    assert peak_acc == pytest.approx(15 / 8 * 1.0 / 2.0, rel=1e-6)  # 0 -> 1 m/s in 2 s
+    peak_yaw_acc = max(abs(s.yaw_acceleration) for s in samples)
+    assert peak_yaw_acc == pytest.approx(
+        15 / 8 * 2.0 / 1.0, rel=1e-6
+    )  # +1 -> -1 in 1 s
+    peak_lateral = max(abs(s.speed * s.yaw_rate) for s in samples)
+    assert peak_lateral == pytest.approx(1.0, rel=1e-9)  # 1 m/s on a 1 m radius
+    state = default_path.state(1.0)  # middle of the acceleration
+    vx, vy = state.velocity_in_world
+    ax, ay = state.acceleration_in_world
+    r = platform_reactions(
+        robot,
+        np.array([state.x, state.y, 0.0, 0.0, 0.0]),
+        np.array([vx, vy, 0.0, 0.0, 0.0]),
+        np.array([ax, ay, 0.0]),
+        np.zeros(2),
+    )
+    total = params.platform_mass + params.pan_link_mass + params.arm_mass
+    assert r.right_wheel_torque == pytest.approx(
+        params.wheel_radius * total * peak_acc / 2, rel=1e-9
+    )
+    assert r.left_wheel_torque == pytest.approx(r.right_wheel_torque, rel=1e-12)

@@ -232,3 +232,46 @@ def test_unphysical_parameters_are_named(tmp_path, old, new, match):
     path = _edited_urdf(tmp_path, old, new)
     with pytest.raises(mp.RobotDescriptionError, match=match):
         mp.load_robot(path)
+
+
+def test_arm_without_axial_inertia_is_accepted(tmp_path):
+    """The paper's own arm (no spin inertia) loads, and both models agree."""
+    path = _edited_urdf(tmp_path, 'ixx="0.00125"', 'ixx="0"')
+    robot = mp.load_robot(path)
+    assert robot.parameters.arm_axial_inertia == 0.0
+    q, v, a = (
+        np.array([0, 0, 0.3, 0.4, 0.5]),
+        np.array([0, 0, 0, 1.0, 2.0]),
+        np.zeros(3),
+    )
+    m_pin, h_pin = robot.arm_dynamics(q, v, a)
+    m_hand, h_hand = robot.arm_dynamics(q, v, a, method="analytic")
+    np.testing.assert_allclose(m_pin, m_hand, atol=1e-14)
+    np.testing.assert_allclose(h_pin, h_hand, atol=1e-12)
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "match"),
+    [
+        (
+            '<limit lower="-0.5" upper="1.5707963267948966" effort="30" '
+            'velocity="10"/>',
+            '<limit lower="1.0" upper="0.5" effort="30" velocity="10"/>',
+            "'tilt'.*lower limit 1.0",
+        ),
+        (
+            '<limit effort="30" velocity="10"/>',
+            '<limit velocity="10"/>',
+            "'pan'.*effort",
+        ),
+        (
+            '<geometry><box size="0.02 0.07 0.07"/></geometry>',
+            '<geometry><mesh filename="missing.stl"/></geometry>',
+            "edited.urdf",
+        ),
+    ],
+)
+def test_bad_limits_and_meshes_are_named(tmp_path, old, new, match):
+    path = _edited_urdf(tmp_path, old, new)
+    with pytest.raises(mp.RobotDescriptionError, match=match):
+        mp.load_robot(path)

@@ -50,16 +50,16 @@ def test_partial_file_keeps_other_defaults(tmp_path):
         ("[target]\npositon = [1, 2, 3]", "target.positon", "unknown key"),
         ("[targets]\nposition = [1, 2, 3]", "targets", "unknown key"),
         ("[gains.pan]\nemax = 1", "gains.pan.emax", "e_rate_max"),
-        ("[target]\nposition = [1, 2]", "target.position", "3 finite numbers"),
-        ("[target]\nposition = 'far'", "target.position", "3 finite numbers"),
-        ("[target]\nposition = [1, nan, 3]", "target.position", "3 finite numbers"),
+        ("[target]\nposition = [1, 2]", "target.position", "3 numbers (x, y, z)"),
+        ("[target]\nposition = 'far'", "target.position", "3 numbers (x, y, z)"),
+        ("[target]\nposition = [1, nan, 3]", "target.position", "3 numbers (x, y, z)"),
         ("[simulation]\nduration = inf", "simulation.duration", "0 < duration"),
         ("[simulation]\nduration = -1", "simulation.duration", "0 < duration"),
         ("[simulation]\nrtol = 0.5", "simulation.rtol", "rtol <= 1e-3"),
         ("[simulation]\ngains = 'lqr'", "simulation.gains", "'riccati_finite'"),
         ("[simulation]\noutput_rate = true", "simulation.output_rate", "not a number"),
-        ("[gains.tilt]\ne_max = 0", "gains.tilt.e_max", "> 0 rad"),
-        ("[gains]\nhorizon = 0", "gains.horizon", "t_f > 0"),
+        ("[gains.tilt]\ne_max = 0", "gains.tilt.e_max", "in [1e-6, 10] rad"),
+        ("[gains]\nhorizon = 0", "gains.horizon", "t_f in [0.01, 3600] s"),
         ("[arm]\ncontroller_model = 'sympy'", "arm.controller_model", "analytic"),
         (
             "[gains]\ndesign_initial_error = [0, 1]",
@@ -93,13 +93,6 @@ def test_partial_file_keeps_other_defaults(tmp_path):
             "platform.right_wheel_speeds",
             "1000 rad/s",
         ),
-        (
-            "[simulation]\nduration = 3600\noutput_rate = 10000\n[animation]\n"
-            "frame_rate = 1",
-            "simulation.output_rate",
-            "1000000 samples",
-        ),
-        ("[simulation]\nduration = 3600", "animation.frame_rate", "15000 frames"),
     ],
 )
 def test_bad_values_name_the_key_and_the_valid_range(tmp_path, toml, key, valid):
@@ -125,3 +118,27 @@ def test_resolved_scenario_round_trips_through_its_dictionary():
     again = resolve_scenario(s.as_dict())
     assert again.values == s.values
     assert math.isclose(again["gains.pan.e_max"], 0.01)
+
+
+@pytest.mark.parametrize(
+    ("data", "key", "valid"),
+    [
+        (
+            {
+                "simulation": {"duration": 3600, "output_rate": 10000},
+                "animation": {"frame_rate": 1},
+            },
+            "simulation.output_rate",
+            "1000000 samples",
+        ),
+        ({"simulation": {"duration": 3600}}, "animation.frame_rate", "15000 frames"),
+    ],
+)
+def test_output_limits_name_the_key(data, key, valid):
+    from mobile_pointer.scenario import require_output_limits
+
+    scenario = resolve_scenario(data)  # a valid scenario: `gains` may use it
+    with pytest.raises(mp.ScenarioError) as info:
+        require_output_limits(scenario)
+    assert info.value.name == key
+    assert valid in str(info.value)

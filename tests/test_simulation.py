@@ -238,3 +238,33 @@ def test_torques_are_reported_against_the_urdf_effort_limits(robot, paper):
     # The paper's point: the Riccati start exceeds what the pan motor gives.
     assert paper["riccati"].summary()["over_effort_limit"]["pan"]
     assert not paper["optimal"].summary()["over_effort_limit"]["pan"]
+
+
+def test_paper_worst_case_misses_the_tolerance_with_its_own_gains(robot):
+    """Erratum E25: designed for e0 = pi ("pointing in opposition"), the
+    optimal gains leave e0 (1 + lam) exp(-lam) at t_f (Eq. 26) - over 0.005 rad
+    for |e0| above about 1.24 rad."""
+    e0 = 3.0  # nearly opposite, on a still platform
+    scenario = resolve_scenario(
+        {
+            "platform": {
+                "knot_times": [0.0],
+                "right_wheel_speeds": [0.0],
+                "left_wheel_speeds": [0.0],
+            },
+            "target": {"position": [10.0, 0.0, robot.parameters.pivot_height]},
+            "arm": {"initial_position": [-e0, 0.0]},
+            "simulation": {
+                "duration": 1.5,
+                "gains": "optimal",
+                "rtol": 1e-10,
+                "atol": 1e-12,
+            },
+        }
+    )
+    run = PointingSimulation(robot, scenario).run("optimal")
+    lam = run.schedule.pan.kv / 2
+    predicted = e0 * (1 + lam) * math.exp(-lam)
+    assert abs(run.error_at_tf[0]) == pytest.approx(predicted, rel=1e-7)
+    assert abs(run.error_at_tf[0]) > 0.005
+    assert 0.005 / ((1 + lam) * math.exp(-lam)) == pytest.approx(1.24, abs=0.01)
