@@ -7,6 +7,7 @@ scrub the recording.
 
 from __future__ import annotations
 
+import warnings
 from pathlib import Path
 
 from .meshcat_offline import offline_visualizer
@@ -14,7 +15,11 @@ from .robot import Robot
 from .simulation import Run, uniform_times
 from .viewer import PointingScene
 
-__all__ = ["recording_html", "write_recording"]
+with warnings.catch_warnings():  # meshcat imports zmq, which warns on import
+    warnings.simplefilter("ignore", DeprecationWarning)
+    from meshcat.animation import Animation
+
+__all__ = ["draw_run", "recording_html", "write_recording"]
 
 
 def recording_html(robot: Robot, target, run: Run, frame_rate: float) -> str:
@@ -30,13 +35,22 @@ def recording_html(robot: Robot, target, run: Run, frame_rate: float) -> str:
         The HTML text.
     """
     vis = offline_visualizer(f"mobile-pointer: {run.name} gains")
+    vis.set_animation(
+        draw_run(vis, robot, target, run, frame_rate), play=False, repetitions=1
+    )
+    return vis.static_html()
+
+
+def draw_run(vis, robot: Robot, target, run: Run, frame_rate: float) -> Animation:
+    """Draw the scene of ``run`` into ``vis``, at its start; return its recording.
+
+    Shared by the static page and the live view.
+    """
     scene = PointingScene.for_run(robot, target, run)
     scene.draw(vis)
     scene.show(vis, run.configuration(0.0))
     times = uniform_times(float(run.columns["t"][-1]), frame_rate)
-    animation = scene.animation(vis, run.configuration, times, frame_rate)
-    vis.set_animation(animation, play=False, repetitions=1)
-    return vis.static_html()
+    return scene.animation(vis, run.configuration, times, frame_rate)
 
 
 def write_recording(

@@ -17,10 +17,10 @@ import sys
 import warnings
 from typing import TextIO
 
+from .animation import draw_run
 from .meshcat_server import MeshcatServer
 from .robot import Robot
-from .simulation import Run, uniform_times
-from .viewer import PointingScene
+from .simulation import Run
 
 with warnings.catch_warnings():  # meshcat imports zmq, which warns on import
     warnings.simplefilter("ignore", DeprecationWarning)
@@ -65,15 +65,11 @@ def live_view(
         sig: signal.signal(sig, _raise_interrupt)
         for sig in (signal.SIGINT, signal.SIGTERM)
     }
-    scene = PointingScene.for_run(robot, target, run)
-    times = uniform_times(float(run.columns["t"][-1]), frame_rate)
     try:
         with MeshcatServer(port) as server:
             vis = _connect(server.zmq_url)
             try:
-                scene.draw(vis)
-                scene.show(vis, run.configuration(0.0))
-                animation = scene.animation(vis, run.configuration, times, frame_rate)
+                animation = draw_run(vis, robot, target, run, frame_rate)
                 vis.set_animation(animation, play=True, repetitions=1)
                 print(f"open {server.web_url} in a browser", file=stdout, flush=True)
                 print("Enter: replay, Ctrl-C: quit", file=stdout, flush=True)

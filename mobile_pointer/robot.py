@@ -101,7 +101,6 @@ class Robot:
                 str(self.urdf_path), f"Pinocchio cannot build it: {exc}"
             ) from None
         self.data = self.model.createData()
-        self.tip_frame_id = self.model.getFrameId("arm_tip")
         self.parameters = read_parameters(self.model, self.urdf)
         self._model_assumption_problem = hand_model_problem(self.model)
         self._arm_dynamics: dict[str, object] = {}
