@@ -1,6 +1,6 @@
 # mobile-pointer: two commands on a fresh machine with Python 3 and make.
 #   make run    the paper's scenario end to end (figures, CSV, JSON, animation)
-#   make test   ruff + the whole test suite
+#   make test   lint (ruff, import layers, mypy) + the whole test suite
 PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
@@ -20,6 +20,8 @@ run: $(STAMP)
 lint: $(STAMP)
 	$(BIN)/ruff check .
 	$(BIN)/ruff format --check .
+	$(BIN)/lint-imports
+	$(BIN)/mypy
 
 test: lint
 	$(BIN)/python -m pytest

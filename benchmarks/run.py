@@ -23,11 +23,14 @@ import pinocchio as pin
 from scipy.integrate import solve_ivp
 
 import mobile_pointer as mp
-from mobile_pointer.closed_loop import ClosedLoop
 from mobile_pointer.control import ComputedTorqueController
-from mobile_pointer.scenario import resolve_scenario
-from mobile_pointer.scenario_gains import design_gains
-from mobile_pointer.simulation import PointingSimulation
+from mobile_pointer.robot import to_pinocchio
+from mobile_pointer.simulation import (
+    ClosedLoop,
+    PointingSimulation,
+    design_gains,
+    resolve_scenario,
+)
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -39,7 +42,7 @@ def best_us(function, number: int, repeat: int = 7) -> float:
 
 def bare_pinocchio(robot: mp.Robot, number: int) -> dict:
     model, data = robot.model, robot.model.createData()
-    q = robot.pinocchio_configuration([1.0, 2.0, 0.3, 0.4, 0.1])
+    q = to_pinocchio([1.0, 2.0, 0.3, 0.4, 0.1])
     v = np.array([0.9, 0.3, 0.2, 0.1, 0.3])
     a = np.array([0.1, 0.2, 0.3, 0.0, 0.0])
     tau = np.zeros(5)
@@ -65,11 +68,7 @@ def closed_loop(robot: mp.Robot, scenario, name: str) -> ClosedLoop:
         simulation.controller_dynamics, design_gains(scenario, name)
     )
     return ClosedLoop(
-        simulation.platform,
-        simulation.target,
-        simulation.pivot_height,
-        controller,
-        simulation.plant,
+        simulation.platform, simulation.pointing, controller, simulation.plant
     )
 
 
@@ -86,11 +85,11 @@ def right_hand_side(robot: mp.Robot, number: int) -> dict:
 
     solve_ivp(
         recording,
-        (0.0, scenario["simulation.duration"]),
+        (0.0, scenario.simulation.duration),
         [0.0] * 4,
         method="RK45",
-        rtol=scenario["simulation.rtol"],
-        atol=scenario["simulation.atol"],
+        rtol=scenario.simulation.rtol,
+        atol=scenario.simulation.atol,
         dense_output=True,
     )
 
@@ -118,13 +117,8 @@ def dynamics_methods(robot: mp.Robot, number: int) -> dict:
     )
     out = {}
     for method in ("pinocchio", "analytic"):
-        evaluator = robot.arm_dynamics_function(method)
-        out[f"{method}_entries_us"] = best_us(
-            lambda e=evaluator: e.entries(q, v, a), number
-        )
-        out[f"{method}_checked_us"] = best_us(
-            lambda m=method: robot.arm_dynamics(q, v, a, method=m), number // 4
-        )
+        evaluator = mp.arm_dynamics(robot, method)
+        out[f"{method}_entries_us"] = best_us(lambda e=evaluator: e(q, v, a), number)
     return out
 
 
@@ -145,23 +139,22 @@ import json, sys, time, tempfile
 from pathlib import Path
 t0 = time.perf_counter()
 import mobile_pointer as mp
-from mobile_pointer.scenario import load_scenario
+from mobile_pointer.simulation import load_scenario
 from mobile_pointer.simulation import PointingSimulation
-from mobile_pointer.results import summary_document, write_results
+from mobile_pointer.simulation import summary_document, write_results
 t1 = time.perf_counter()
-from mobile_pointer.plots import save_figures
-from mobile_pointer.animation import write_recording
+from mobile_pointer.views import save_figures
+from mobile_pointer.views import write_recording
 t2 = time.perf_counter()
 robot, scenario = mp.load_robot(), load_scenario()
 simulation = PointingSimulation(robot, scenario)
 runs = {name: simulation.run(name) for name in scenario.gain_sets()}
 t3 = time.perf_counter()
 out = Path(tempfile.mkdtemp())
-e_max = {j: scenario[f"gains.{j}.e_max"] for j in ("pan", "tilt")}
-save_figures(runs, scenario["target.position"], e_max, out)
+save_figures(runs, scenario.target.position, out)
 t4 = time.perf_counter()
-write_recording(out / "animation.html", robot, scenario["target.position"],
-                runs["optimal"], scenario["animation.frame_rate"])
+write_recording(out / "animation.html", robot, scenario.target.position,
+                runs["optimal"], scenario.animation.frame_rate)
 t5 = time.perf_counter()
 print(json.dumps({"import_core_s": t1 - t0, "import_plots_viewer_s": t2 - t1,
                   "simulation_s": t3 - t2, "figures_s": t4 - t3, "html_s": t5 - t4,
@@ -279,8 +272,6 @@ def report(r: dict) -> str:
         f"{'  ratio to bare Pinocchio (target <= 3)':48s} {rhs['ratio_to_bare']:12.2f}",
         f"{'M_M, h_M Pinocchio / analytic [us]':48s} "
         f"{dyn['pinocchio_entries_us']:5.2f} / {dyn['analytic_entries_us']:5.2f}",
-        f"{'  with input checks [us]':48s} "
-        f"{dyn['pinocchio_checked_us']:5.2f} / {dyn['analytic_checked_us']:5.2f}",
     ]
     for name, run in paper.items():
         lines.append(

@@ -31,7 +31,7 @@ def main() -> None:
     print("   t [s]    x [m]    y [m]  heading    pan_des   tilt_des  [rad]")
     for t in np.arange(0.0, 12.01, 1.0):
         state = path.state(t)
-        ref = mp.pointing_reference(TARGET_IN_WORLD, state, params.pivot_height)
+        ref = mp.PointingIK(TARGET_IN_WORLD, params.pivot_height).reference(state)
         print(
             f"  {t:6.2f} {state.x:8.3f} {state.y:8.3f} {state.heading:8.4f}"
             f" {ref.pan:10.5f} {ref.tilt:10.5f}"

@@ -11,10 +11,8 @@ import sys
 from pathlib import Path
 
 import mobile_pointer as mp
-from mobile_pointer.plots import save_figures
-from mobile_pointer.scenario import load_scenario
-from mobile_pointer.scenario_gains import gain_report
-from mobile_pointer.simulation import PointingSimulation
+from mobile_pointer.simulation import PointingSimulation, gain_report, load_scenario
+from mobile_pointer.views import save_figures
 
 
 def main() -> None:
@@ -39,8 +37,7 @@ def main() -> None:
         )
 
     out.mkdir(parents=True, exist_ok=True)
-    e_max = {j: scenario[f"gains.{j}.e_max"] for j in ("pan", "tilt")}
-    for path in save_figures(runs, scenario["target.position"], e_max, out):
+    for path in save_figures(runs, scenario.target.position, out):
         print(f"wrote {path}")
 
 

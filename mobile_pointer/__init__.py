@@ -1,48 +1,60 @@
 """mobile-pointer: keep a pan/tilt arm on a moving platform pointed at a target.
 
 A reproduction, and a check, of Gomes & Ferreira, "Manipulator control on a
-mobile robot": the robot in URDF, Pinocchio dynamics, computed-torque
-control with critically damped optimal gains, and a meshcat view.
+mobile robot". The data flow, bottom to top: :mod:`~mobile_pointer.robot`,
+:mod:`~mobile_pointer.motion`, :mod:`~mobile_pointer.pointing`,
+:mod:`~mobile_pointer.dynamics`, :mod:`~mobile_pointer.control`,
+:mod:`~mobile_pointer.simulation`, :mod:`~mobile_pointer.views`;
+:mod:`~mobile_pointer.paper` checks the paper.
 """
 
+from .control import GAIN_SETS
+from .dynamics import ArmMatrices, arm_dynamics, platform_reactions
 from .errors import (
     InvalidInputError,
     MobilePointerError,
     ModelAssumptionError,
     NonholonomicConstraintError,
+    OutputFolderError,
     PointingSingularityError,
     RobotDescriptionError,
     ScenarioError,
+    ScenarioFileError,
 )
-from .plant import PrescribedPlatformPlant
-from .platform import PlatformState, PlatformTrajectory
-from .pointing import PointingReference, pointing_reference, wrap_angle
-from .reactions import PlatformReactions, platform_reactions
+from .motion import PlatformState, PlatformTrajectory, default_wheel_speed_profile
+from .pointing import PointingIK, PointingReference, wrap_angle
 from .robot import JointLimits, Robot, RobotParameters, load_robot
-from .wheel_speeds import WheelSpeedProfile, default_wheel_speed_profile
+from .simulation import JointPair, Run, Scenario, load_scenario, simulate
 
 __all__ = [
+    "GAIN_SETS",
+    "ArmMatrices",
     "InvalidInputError",
     "JointLimits",
+    "JointPair",
     "MobilePointerError",
     "ModelAssumptionError",
     "NonholonomicConstraintError",
-    "PlatformReactions",
+    "OutputFolderError",
     "PlatformState",
     "PlatformTrajectory",
+    "PointingIK",
     "PointingReference",
     "PointingSingularityError",
-    "PrescribedPlatformPlant",
     "Robot",
     "RobotDescriptionError",
     "RobotParameters",
+    "Run",
+    "Scenario",
     "ScenarioError",
-    "WheelSpeedProfile",
+    "ScenarioFileError",
+    "arm_dynamics",
     "default_wheel_speed_profile",
     "load_robot",
+    "load_scenario",
     "platform_reactions",
-    "pointing_reference",
+    "simulate",
     "wrap_angle",
 ]
 
-__version__ = "0.1.0"
+__version__ = "0.2.0"

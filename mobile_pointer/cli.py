@@ -15,8 +15,13 @@ import sys
 from collections.abc import Callable, Sequence
 from typing import Any
 
-from .configuration import ARM_JOINTS
-from .errors import MobilePointerError
+from . import __version__
+from .errors import (
+    InvalidInputError,
+    MobilePointerError,
+    OutputFolderError,
+    ScenarioFileError,
+)
 from .reports import gains_text, simulate_text
 
 __all__ = ["main"]
@@ -51,7 +56,7 @@ def _emit(document: dict[str, Any], as_json: bool, text: Callable[[], str]) -> N
 
 
 def _cmd_check(args: argparse.Namespace) -> int:
-    from .check import cross_check, format_report
+    from .paper import cross_check, format_report
     from .robot import load_robot
 
     report = cross_check(load_robot(args.urdf), samples=args.samples, seed=args.seed)
@@ -59,8 +64,8 @@ def _cmd_check(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
-def _scenario(args: argparse.Namespace, override_gains: bool = True):
-    from .scenario import load_scenario, resolve_scenario
+def _scenario(args: argparse.Namespace, override_gains: bool = True) -> Any:
+    from .simulation import load_scenario, resolve_scenario
 
     scenario = load_scenario(args.config)
     if override_gains and getattr(args, "gains", None):
@@ -73,11 +78,15 @@ def _scenario(args: argparse.Namespace, override_gains: bool = True):
 def _cmd_simulate(args: argparse.Namespace) -> int:
     from pathlib import Path
 
-    from .plots import save_figures
-    from .results import check_output_folder, summary_document, write_results
     from .robot import load_robot
-    from .scenario import require_output_limits
-    from .simulation import PointingSimulation
+    from .simulation import (
+        PointingSimulation,
+        check_output_folder,
+        require_output_limits,
+        summary_document,
+        write_results,
+    )
+    from .views import save_figures
 
     out = Path(args.out)
     check_output_folder(out)
@@ -90,40 +99,31 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
         LOG.info("simulating with the %s gains ...", name)
         runs[name] = simulation.run(name)
     document = summary_document(scenario.as_dict(), runs)
-    for name, run in document["runs"].items():
-        for joint, over in run["over_effort_limit"].items():
-            if over:
-                LOG.warning(
-                    "%s gains: peak %s torque %.1f N m exceeds the URDF effort "
-                    "limit %.0f N m (the controller does not saturate)",
-                    name,
-                    joint,
-                    run["peak_torque"][joint],
-                    run["effort_limit"][joint],
-                )
-    target = scenario["target.position"]
-    e_max = {j: scenario[f"gains.{j}.e_max"] for j in ARM_JOINTS}
-    shown = runs.get(scenario["animation.gains"])
+    for run in document["runs"].values():
+        for warning in run["warnings"]:
+            LOG.warning("warning: %s", warning)
+    target = scenario.target.position
+    shown = runs.get(scenario.animation.gains)
     if shown is None:
         shown = next(iter(runs.values()))
         LOG.warning(
             "animation.gains = %r was not simulated; the animation shows the %s gains",
-            scenario["animation.gains"],
+            scenario.animation.gains,
             shown.name,
         )
 
     def write_animation(folder: Path) -> None:
-        from .animation import write_recording
+        from .views import write_recording
 
         write_recording(
             folder / "animation.html",
             robot,
             target,
             shown,
-            scenario["animation.frame_rate"],
+            scenario.animation.frame_rate,
         )
 
-    writers = [lambda d: save_figures(runs, target, e_max, d), write_animation]
+    writers = [lambda d: save_figures(runs, target, d), write_animation]
     written = write_results(out, document, runs, writers)
     for path in written:
         print(f"wrote {path}", file=sys.stderr)
@@ -132,28 +132,27 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
 
 
 def _cmd_view(args: argparse.Namespace) -> int:
-    from .live import live_view
     from .robot import load_robot
-    from .scenario import require_output_limits
-    from .simulation import PointingSimulation
+    from .simulation import PointingSimulation, require_output_limits
+    from .views.live import live_view
 
     scenario = _scenario(args, override_gains=False)
     require_output_limits(scenario)
-    name = args.gains or scenario["animation.gains"]
+    name = args.gains or scenario.animation.gains
     robot = load_robot(args.urdf)
     print(f"simulating with the {name} gains ...", file=sys.stderr)
     run = PointingSimulation(robot, scenario).run(name)
     return live_view(
         robot,
-        scenario["target.position"],
+        scenario.target.position,
         run,
-        scenario["animation.frame_rate"],
+        scenario.animation.frame_rate,
         port=args.port,
     )
 
 
 def _cmd_gains(args: argparse.Namespace) -> int:
-    from .scenario_gains import gain_report
+    from .simulation import gain_report
 
     report = gain_report(_scenario(args))
     _emit(report, args.json, lambda: gains_text(report))
@@ -167,9 +166,12 @@ def _parser() -> argparse.ArgumentParser:
         "checked against Pinocchio.",
     )
     parser.add_argument("-v", "--verbose", action="store_true", help="log progress")
+    parser.add_argument(
+        "--version", action="version", version=f"mobile-pointer {__version__}"
+    )
     sub = parser.add_subparsers(dest="command", required=True)
 
-    from .scenario import GAIN_CHOICES
+    from .simulation import GAIN_CHOICES
 
     simulate = sub.add_parser(
         "simulate",
@@ -195,7 +197,7 @@ def _parser() -> argparse.ArgumentParser:
     )
     simulate.set_defaults(handler=_cmd_simulate)
 
-    from .scenario import GAIN_SETS
+    from .control import GAIN_SETS
 
     view = sub.add_parser(
         "view", help="live meshcat view in a browser (server on 127.0.0.1 only)"
@@ -243,6 +245,16 @@ def _parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _message(exc: MobilePointerError) -> str:
+    """The error in the command line's terms: files and folders by option."""
+    options = {ScenarioFileError: "--config", OutputFolderError: "--out"}
+    for kind, option in options.items():
+        if isinstance(exc, kind) and isinstance(exc, InvalidInputError):
+            text = f"{option} {exc.value} is invalid; expected {exc.valid}"
+            return f"{text} ({exc.detail})" if exc.detail else text
+    return str(exc)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; return its exit code."""
     args = _parser().parse_args(argv)
@@ -254,7 +266,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         return args.handler(args)
     except MobilePointerError as exc:  # raised on purpose: the user can fix it
-        print(f"mobile-pointer: error: {exc}", file=sys.stderr)
+        print(f"mobile-pointer: error: {_message(exc)}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except KeyboardInterrupt:
         return 130

@@ -1,9 +1,8 @@
-"""Exceptions raised by mobile-pointer.
+"""Exceptions raised by mobile-pointer, and the one finite-and-positive check.
 
 Every error a user can cause derives from :class:`MobilePointerError`; those
 that come from a bad value also derive from :class:`ValueError` and carry the
-offending name, its value and the valid range, so that a message (and the
-command line's exit code 2) can say exactly what to fix.
+offending name, its value (abbreviated when long) and the valid range.
 """
 
 from __future__ import annotations
@@ -16,15 +15,48 @@ __all__ = [
     "MobilePointerError",
     "ModelAssumptionError",
     "NonholonomicConstraintError",
+    "OutputFolderError",
     "PointingSingularityError",
     "RobotDescriptionError",
     "ScenarioError",
+    "ScenarioFileError",
+    "abbreviate",
     "require_finite",
+    "require_positive",
 ]
+
+#: Longest value representation a message prints in full [characters].
+MAX_VALUE_TEXT = 200
 
 
 class MobilePointerError(Exception):
     """Base class of every error raised on purpose by this package."""
+
+
+def abbreviate(value: Any, limit: int = MAX_VALUE_TEXT) -> str:
+    """``repr(value)``, shortened to its first elements and its length if long.
+
+    Args:
+        value: Any value.
+        limit: Longest text returned in full [characters].
+
+    Returns:
+        A representation of at most about ``limit`` characters.
+    """
+    try:
+        text = repr(value)
+    except (RecursionError, ValueError):  # deeply nested, or a huge integer
+        text = f"<{type(value).__name__}>"
+    if len(text) <= limit:
+        return text
+    if isinstance(value, (list, tuple)):
+        head = []
+        for item in value[:3]:
+            head.append(abbreviate(item, limit // 4))
+        return f"[{', '.join(head)}, ...] ({len(value)} elements)"
+    if isinstance(value, dict):
+        return f"{{...}} ({len(value)} keys)"
+    return f"{text[: limit - 20]}... ({len(text)} characters)"
 
 
 class InvalidInputError(MobilePointerError, ValueError):
@@ -42,14 +74,28 @@ class InvalidInputError(MobilePointerError, ValueError):
         self.value = value
         self.valid = valid
         self.detail = detail
-        message = f"{name} = {value!r} is invalid; expected {valid}"
+        message = f"{name} = {abbreviate(value)} is invalid; expected {valid}"
         if detail:
             message += f" ({detail})"
         super().__init__(message)
 
 
 class ScenarioError(InvalidInputError):
-    """A scenario file holds an unknown key, a wrong type or a bad value."""
+    """A scenario holds an unknown key, a wrong type or a bad value."""
+
+
+class ScenarioFileError(ScenarioError):
+    """The scenario file itself cannot be used (missing, not TOML, too big).
+
+    The command line reports it under the option that named the file.
+    """
+
+
+class OutputFolderError(InvalidInputError):
+    """The output folder cannot receive the results.
+
+    The command line reports it under the option that named the folder.
+    """
 
 
 class PointingSingularityError(InvalidInputError):
@@ -80,7 +126,7 @@ class ModelAssumptionError(RobotDescriptionError):
     """The URDF is valid but breaks an assumption of the hand-derived model."""
 
 
-def require_finite(name: str, value: float) -> float:
+def require_finite(name: str, value: Any) -> float:
     """Return ``value`` as a float, or raise if it is NaN or infinite.
 
     Args:
@@ -95,8 +141,28 @@ def require_finite(name: str, value: float) -> float:
     """
     try:
         number = float(value)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         raise InvalidInputError(name, value, "a finite real number") from None
     if not math.isfinite(number):
         raise InvalidInputError(name, value, "a finite real number")
+    return number
+
+
+def require_positive(name: str, value: Any, what: str = "a number") -> float:
+    """Return ``value`` as a float, or raise unless it is finite and > 0.
+
+    Args:
+        name: Name reported in the error message.
+        value: Scalar to check.
+        what: What the value is, for the message (``"a length"``).
+
+    Returns:
+        The value converted to ``float``.
+
+    Raises:
+        InvalidInputError: If the value is not a finite number > 0.
+    """
+    number = require_finite(name, value)
+    if not number > 0.0:
+        raise InvalidInputError(name, value, f"{what} > 0")
     return number

@@ -5,7 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-from .configuration import ARM_JOINTS
+from .robot import ARM_JOINTS
 
 __all__ = ["gains_text", "simulate_text"]
 

@@ -202,7 +202,7 @@ def test_rerun_with_fewer_gain_sets_removes_their_old_trajectories(tmp_path):
 def test_torque_over_the_effort_limit_is_warned(short_run):
     result, _ = short_run
     assert "riccati gains: peak pan torque" in result.stderr
-    assert "exceeds the URDF effort limit" in result.stderr
+    assert "peak pan torque 37.4 N m exceeds the URDF limit 30 N m" in result.stderr
 
 
 def test_out_under_a_file_exits_2(tmp_path):

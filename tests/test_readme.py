@@ -15,9 +15,15 @@ def test_quick_start_runs():
     assert blocks
     namespace: dict = {}
     exec(compile(blocks[0], "README.md", "exec"), namespace)
-    assert max(abs(e) for e in namespace["run"].error_at_tf) <= 0.005
+    run = namespace["run"]
+    assert max(abs(e) for e in run.error_at_tf) <= 0.005
+    assert all(type(e) is float for e in run.error_at_tf)
     assert namespace["M"].shape == (2, 2) and namespace["h"].shape == (2,)
-    assert np.all(np.isfinite(namespace["h"]))
+    # The two models of Eq. 14 agree at the quick start's state.
+    np.testing.assert_allclose(
+        namespace["hand"].mass_matrix, namespace["M"], atol=1e-15
+    )
+    np.testing.assert_allclose(namespace["hand"].bias, namespace["h"], atol=1e-13)
 
 
 def test_readme_gives_the_two_commands_first():

@@ -34,9 +34,9 @@ import numpy as np
 import sympy as sp
 
 import mobile_pointer as mp
-from mobile_pointer import paper_equations
 from mobile_pointer.dynamics import hand_derived_terms
-from mobile_pointer.path_state import PathState
+from mobile_pointer.motion import PathState
+from mobile_pointer.paper import printed as paper_equations
 
 t = sp.Symbol("t")
 M_PLAT, I_PLAT, M1, I1, M2, C, I2, I2A, G, H = sp.symbols(

@@ -1,0 +1,28 @@
+"""Dynamics: arm equations (platform prescribed), plant, reactions (Eqs. 7-17)."""
+
+from .arm import (
+    DYNAMICS_METHODS,
+    AnalyticArmDynamics,
+    ArmDynamics,
+    ArmMatrices,
+    ArmTerms,
+    PinocchioArmDynamics,
+    arm_dynamics,
+    hand_derived_terms,
+)
+from .plant import PrescribedPlatformPlant
+from .reactions import PlatformReactions, platform_reactions
+
+__all__ = [
+    "DYNAMICS_METHODS",
+    "AnalyticArmDynamics",
+    "ArmDynamics",
+    "ArmMatrices",
+    "ArmTerms",
+    "PinocchioArmDynamics",
+    "PlatformReactions",
+    "PrescribedPlatformPlant",
+    "arm_dynamics",
+    "hand_derived_terms",
+    "platform_reactions",
+]

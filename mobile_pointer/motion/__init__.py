@@ -1,0 +1,35 @@
+"""Prescribed platform motion: wheel-speed profiles and the platform's path.
+
+Someone else drives the platform; this layer says where it is, how fast it
+goes and how it accelerates, at any time (Section 3 of the paper).
+"""
+
+from .path_state import (
+    NONHOLONOMIC_TOLERANCE,
+    PathState,
+    path_state_from_world,
+    validate_state,
+    world_state_from_path,
+)
+from .platform import PlatformState, PlatformTrajectory, motion_in_world
+from .wheel_speeds import (
+    MAX_TIME,
+    WheelSpeedProfile,
+    WheelState,
+    default_wheel_speed_profile,
+)
+
+__all__ = [
+    "MAX_TIME",
+    "NONHOLONOMIC_TOLERANCE",
+    "PathState",
+    "PlatformState",
+    "PlatformTrajectory",
+    "WheelSpeedProfile",
+    "WheelState",
+    "default_wheel_speed_profile",
+    "motion_in_world",
+    "path_state_from_world",
+    "validate_state",
+    "world_state_from_path",
+]

@@ -1,0 +1,217 @@
+"""Prescribed platform motion in path coordinates (s, heading), Section 3.
+
+Differential drive turns wheel speeds into ``speed = R_w (w_r + w_l) / 2``
+and ``yaw_rate = R_w (w_r - w_l) / b``; x and y follow without side slip.
+Heading and s are exact; x, y are integrated once (10-point Gauss between
+nodes 0.02 s apart) and read by quintic Hermite interpolation (~1e-13 m).
+See ``docs/derivations.md``.
+"""
+
+from __future__ import annotations
+
+import bisect
+import itertools
+import math
+from typing import NamedTuple
+
+import numpy as np
+
+from ..errors import InvalidInputError, require_finite, require_positive
+from .wheel_speeds import WheelSpeedProfile
+
+__all__ = ["PlatformState", "PlatformTrajectory", "motion_in_world"]
+
+_NODE_SPACING = 0.02  # [s] Hermite nodes for x(t), y(t); error ~ 1e-14 m
+_GAUSS_NODES, _GAUSS_WEIGHTS = (
+    tuple(float(v) for v in array) for array in np.polynomial.legendre.leggauss(10)
+)
+
+
+def motion_in_world(
+    heading: float, speed: float, yaw_rate: float, acceleration: float
+) -> tuple[float, float, float, float]:
+    """World velocity and acceleration of a platform moving along its heading.
+
+    ``v = speed e_h``, ``a = acceleration e_h + speed yaw_rate e_l`` with
+    ``e_h = (cos h, sin h)`` and ``e_l = (-sin h, cos h)``: no side slip, so
+    the lateral acceleration is the centripetal one.
+
+    Returns:
+        ``(dx/dt, dy/dt, d2x/dt2, d2y/dt2)`` [m/s, m/s, m/s^2, m/s^2].
+    """
+    c, s = math.cos(heading), math.sin(heading)
+    centripetal = speed * yaw_rate
+    return (
+        speed * c,
+        speed * s,
+        acceleration * c - centripetal * s,
+        acceleration * s + centripetal * c,
+    )
+
+
+class PlatformState(NamedTuple):
+    """Platform pose and its derivatives at one instant.
+
+    Attributes:
+        time: t [s].
+        x: World x of the reference point (wheel-axle midpoint) [m].
+        y: World y of the reference point [m].
+        heading: theta_1, counter-clockwise from world x [rad].
+        speed: ds/dt, along the heading [m/s].
+        yaw_rate: d(theta_1)/dt [rad/s].
+        acceleration: d^2 s/dt^2, along the path [m/s^2].
+        yaw_acceleration: d^2(theta_1)/dt^2 [rad/s^2].
+        distance: s, path length driven since t = 0 (signed) [m].
+    """
+
+    time: float
+    x: float
+    y: float
+    heading: float
+    speed: float
+    yaw_rate: float
+    acceleration: float
+    yaw_acceleration: float
+    distance: float = 0.0
+
+    @property
+    def velocity_in_world(self) -> tuple[float, float]:
+        """World-frame velocity ``(dx/dt, dy/dt)`` [m/s]."""
+        return motion_in_world(self.heading, self.speed, 0.0, 0.0)[:2]
+
+    @property
+    def acceleration_in_world(self) -> tuple[float, float]:
+        """World-frame acceleration ``(d2x/dt2, d2y/dt2)`` [m/s^2]."""
+        return motion_in_world(
+            self.heading, self.speed, self.yaw_rate, self.acceleration
+        )[2:]
+
+
+class PlatformTrajectory:
+    """The platform's prescribed motion, at any time t >= 0.
+
+    Args:
+        profile: Wheel-speed profile.
+        wheel_radius: R_w [m] (read it from the URDF: ``robot.parameters``).
+        track: b, distance between the wheel centres [m].
+        initial_pose: ``(x, y, heading)`` at t = 0 [m, m, rad].
+
+    Raises:
+        InvalidInputError: For a non-positive radius or track, or a non-finite
+            initial pose.
+    """
+
+    def __init__(
+        self,
+        profile: WheelSpeedProfile,
+        wheel_radius: float,
+        track: float,
+        initial_pose: tuple[float, float, float] = (0.0, 0.0, 0.0),
+    ) -> None:
+        self.profile = profile
+        self.wheel_radius = require_positive("wheel_radius", wheel_radius, "a length")
+        self.track = require_positive("track", track, "a length")
+        self.initial_pose = tuple(
+            require_finite(f"initial_pose[{i}]", v) for i, v in enumerate(initial_pose)
+        )
+        if len(self.initial_pose) != 3:
+            raise InvalidInputError("initial_pose", initial_pose, "(x, y, heading)")
+        self._build_position_nodes()
+
+    def state(self, t: float) -> PlatformState:
+        """Platform pose, velocity and acceleration at time t.
+
+        Args:
+            t: Time [s], finite and >= 0.
+
+        Returns:
+            The platform state.
+
+        Raises:
+            InvalidInputError: If t is negative or not finite.
+        """
+        if not 0.0 <= t < math.inf:
+            raise InvalidInputError("t", t, "a finite time >= 0 s")
+        distance, heading, speed, yaw_rate, acc, yaw_acc = self._path(t)
+        x, y = self._position(t, heading, speed, yaw_rate)
+        return PlatformState(t, x, y, heading, speed, yaw_rate, acc, yaw_acc, distance)
+
+    def _path(self, t: float) -> tuple[float, float, float, float, float, float]:
+        """``(s, heading, speed, yaw_rate, acceleration, yaw_acceleration)``."""
+        wheels = self.profile.evaluate(t)
+        half_r = 0.5 * self.wheel_radius
+        ratio = self.wheel_radius / self.track
+        return (
+            half_r * (wheels.right_angle + wheels.left_angle),
+            self.initial_pose[2] + ratio * (wheels.right_angle - wheels.left_angle),
+            half_r * (wheels.right_speed + wheels.left_speed),
+            ratio * (wheels.right_speed - wheels.left_speed),
+            half_r * (wheels.right_acceleration + wheels.left_acceleration),
+            ratio * (wheels.right_acceleration - wheels.left_acceleration),
+        )
+
+    def _world_derivatives(self, t: float) -> tuple[float, float, float, float]:
+        _, heading, speed, yaw_rate, acc, _ = self._path(t)
+        return motion_in_world(heading, speed, yaw_rate, acc)
+
+    def _build_position_nodes(self) -> None:
+        """Integrate x, y to nodes up to the last knot (10-point Gauss)."""
+        knots = self.profile.times
+        nodes = [0.0]
+        for t0, t1 in itertools.pairwise(knots):
+            count = max(1, math.ceil((t1 - t0) / _NODE_SPACING))
+            nodes.extend(t0 + (t1 - t0) * k / count for k in range(1, count + 1))
+        self._node_times = nodes
+        xs, ys = [self.initial_pose[0]], [self.initial_pose[1]]
+        for a, b in itertools.pairwise(nodes):
+            half = 0.5 * (b - a)
+            dx = dy = 0.0
+            for g, w in zip(_GAUSS_NODES, _GAUSS_WEIGHTS, strict=True):
+                vx, vy, _, _ = self._world_derivatives(a + half * (1.0 + g))
+                dx += w * vx
+                dy += w * vy
+            xs.append(xs[-1] + half * dx)
+            ys.append(ys[-1] + half * dy)
+        derivs = [self._world_derivatives(t) for t in nodes]
+        self._node_x = [(x, d[0], d[2]) for x, d in zip(xs, derivs, strict=True)]
+        self._node_y = [(y, d[1], d[3]) for y, d in zip(ys, derivs, strict=True)]
+
+    def _position(
+        self, t: float, heading: float, speed: float, yaw_rate: float
+    ) -> tuple[float, float]:
+        nodes = self._node_times
+        if t >= nodes[-1]:  # constant speeds: straight line or circular arc
+            tau = t - nodes[-1]
+            half_turn = 0.5 * yaw_rate * tau
+            chord = (
+                speed * tau * (math.sin(half_turn) / half_turn if half_turn else 1.0)
+            )
+            mid = heading - half_turn  # heading halfway along the arc
+            return (
+                self._node_x[-1][0] + chord * math.cos(mid),
+                self._node_y[-1][0] + chord * math.sin(mid),
+            )
+        k = bisect.bisect_right(nodes, t) - 1
+        h = nodes[k + 1] - nodes[k]
+        b0, b1, b2, b3, b4, b5 = _quintic_hermite_basis(h, (t - nodes[k]) / h)
+        (x0, vx0, ax0), (x1, vx1, ax1) = self._node_x[k], self._node_x[k + 1]
+        (y0, vy0, ay0), (y1, vy1, ay1) = self._node_y[k], self._node_y[k + 1]
+        return (
+            b0 * x0 + b1 * vx0 + b2 * ax0 + b3 * x1 + b4 * vx1 + b5 * ax1,
+            b0 * y0 + b1 * vy0 + b2 * ay0 + b3 * y1 + b4 * vy1 + b5 * ay1,
+        )
+
+
+def _quintic_hermite_basis(h: float, u: float) -> tuple[float, ...]:
+    """Weights of (f0, f0', f0'', f1, f1', f1'') on an interval of length h."""
+    u2 = u * u
+    u3 = u2 * u
+    h0 = 1.0 - u3 * (10.0 - 15.0 * u + 6.0 * u2)
+    return (
+        h0,
+        h * u * (1.0 - u2 * (6.0 - 8.0 * u + 3.0 * u2)),
+        h * h * 0.5 * u2 * (1.0 - u * (3.0 - 3.0 * u + u2)),
+        1.0 - h0,
+        h * u3 * (-4.0 + 7.0 * u - 3.0 * u2),
+        h * h * 0.5 * u3 * (1.0 - 2.0 * u + u2),
+    )

@@ -1,0 +1,138 @@
+"""Denavit-Hartenberg kinematics of the 5-DoF chain (Table 1, Eqs. 1-3).
+
+Table 1 of the paper, with the two changes this robot needs:
+
+=====  ======  =======  ===========  ==========
+frame  a_i     alpha_i  d_i          theta_i
+=====  ======  =======  ===========  ==========
+1      0       pi/2     x            pi/2
+2      0       pi/2     y            pi/2
+3      0       0        h (pivot)    heading
+4      0       pi/2     0            pan
+5      l       0        0            tilt
+=====  ======  =======  ===========  ==========
+
+* Table 1 prints d_3 = 0, which puts the pivot on the ground; the pivot sits
+  h = ``pivot_height`` above the platform reference point.
+* D-H frame 0 is not the world frame: its z axis must be the first joint's
+  axis (world x). :data:`WORLD_FROM_DH_BASE` maps it: x_0 = world y,
+  y_0 = world z, z_0 = world x. After rows 1 and 2, frame 2 is parallel to
+  the world frame at (x, y, 0).
+
+Frame 5 sits at the arm tip, with x_5 along the arm, z_5 along the tilt axis
+(pointing to the arm's right) and y_5 = z_5 x x_5. The URDF frame ``arm_tip``
+has the same origin and x axis, with z up when the arm is level:
+:data:`TIP_FROM_DH_TOOL` rotates one into the other.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..robot import RobotParameters
+
+__all__ = [
+    "TIP_FROM_DH_TOOL",
+    "WORLD_FROM_DH_BASE",
+    "dh_end_effector_in_world",
+    "dh_table",
+    "dh_transform",
+    "tip_in_world_from_dh",
+]
+
+#: D-H base frame 0 in the world (columns: x_0, y_0, z_0 in world axes).
+WORLD_FROM_DH_BASE = np.array(
+    [
+        [0.0, 0.0, 1.0, 0.0],
+        [1.0, 0.0, 0.0, 0.0],
+        [0.0, 1.0, 0.0, 0.0],
+        [0.0, 0.0, 0.0, 1.0],
+    ]
+)
+#: D-H frame 5 in the URDF ``arm_tip`` frame (x_5 = x, y_5 = z, z_5 = -y).
+TIP_FROM_DH_TOOL = np.array(
+    [
+        [1.0, 0.0, 0.0, 0.0],
+        [0.0, 0.0, -1.0, 0.0],
+        [0.0, 1.0, 0.0, 0.0],
+        [0.0, 0.0, 0.0, 1.0],
+    ]
+)
+
+
+def dh_transform(a: float, alpha: float, d: float, theta: float) -> np.ndarray:
+    """Homogeneous transform of frame i in frame i-1 (Eq. 1).
+
+    ``Rot_z(theta) Trans_z(d) Trans_x(a) Rot_x(alpha)``.
+
+    Args:
+        a: Link length a_i [m].
+        alpha: Link twist alpha_i [rad].
+        d: Link offset d_i [m].
+        theta: Joint angle theta_i [rad].
+
+    Returns:
+        Transform T_{i-1}^i, shape (4, 4).
+    """
+    ct, st = math.cos(theta), math.sin(theta)
+    ca, sa = math.cos(alpha), math.sin(alpha)
+    return np.array(
+        [
+            [ct, -st * ca, st * sa, a * ct],
+            [st, ct * ca, -ct * sa, a * st],
+            [0.0, sa, ca, d],
+            [0.0, 0.0, 0.0, 1.0],
+        ]
+    )
+
+
+def dh_table(q: np.ndarray, parameters: RobotParameters) -> list[tuple[float, ...]]:
+    """D-H rows ``(a, alpha, d, theta)`` of Table 1 at configuration q.
+
+    Args:
+        q: Configuration ``(x, y, heading, pan, tilt)`` [m, m, rad, rad, rad].
+        parameters: Robot parameters (pivot height h, arm length l).
+
+    Returns:
+        Five rows, frames 1 to 5.
+    """
+    x, y, heading, pan, tilt = (float(v) for v in q)
+    half_pi = 0.5 * math.pi
+    return [
+        (0.0, half_pi, x, half_pi),
+        (0.0, half_pi, y, half_pi),
+        (0.0, 0.0, parameters.pivot_height, heading),
+        (0.0, half_pi, 0.0, pan),
+        (parameters.arm_length, 0.0, 0.0, tilt),
+    ]
+
+
+def dh_end_effector_in_world(q: np.ndarray, parameters: RobotParameters) -> np.ndarray:
+    """Pose of D-H frame 5 in the world: ``WORLD_FROM_DH_BASE T_0^5`` (Eq. 2).
+
+    Args:
+        q: Configuration ``(x, y, heading, pan, tilt)``.
+        parameters: Robot parameters.
+
+    Returns:
+        Homogeneous transform, shape (4, 4).
+    """
+    pose = WORLD_FROM_DH_BASE.copy()
+    for row in dh_table(q, parameters):
+        pose = pose @ dh_transform(*row)
+    return pose
+
+
+def tip_in_world_from_dh(q: np.ndarray, parameters: RobotParameters) -> np.ndarray:
+    """Pose of the URDF ``arm_tip`` frame in the world, by the D-H chain.
+
+    Args:
+        q: Configuration ``(x, y, heading, pan, tilt)``.
+        parameters: Robot parameters.
+
+    Returns:
+        Homogeneous transform, shape (4, 4).
+    """
+    return dh_end_effector_in_world(q, parameters) @ TIP_FROM_DH_TOOL.T

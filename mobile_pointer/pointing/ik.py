@@ -1,0 +1,141 @@
+"""Pointing inverse kinematics: desired pan and tilt (Eq. 6, corrected).
+
+With the pivot at ``p = (x, y, h)`` and ``d = target - p``:
+``pan_des = wrap(atan2(d_y, d_x) - heading)``, ``tilt_des = atan2(d_z,
+hypot(d_x, d_y))``; rates and accelerations in closed form from the
+platform's motion. Eq. 6's errors: ``docs/errata.md``; the derivation:
+``docs/derivations.md``.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from typing import NamedTuple
+
+from ..errors import InvalidInputError, PointingSingularityError, require_finite
+from ..motion import PlatformState, motion_in_world
+
+__all__ = ["MIN_HORIZONTAL_DISTANCE", "PointingIK", "PointingReference", "wrap_angle"]
+
+#: Horizontal target distance [m] below which the pan angle is undefined.
+MIN_HORIZONTAL_DISTANCE = 1e-6
+
+
+class PointingReference(NamedTuple):
+    """Desired arm joint trajectory at one instant (q_M^des and derivatives).
+
+    Attributes:
+        pan: theta_2^des, relative to the heading, in (-pi, pi] [rad].
+        tilt: theta_3^des, elevation [rad].
+        pan_rate: d(theta_2^des)/dt [rad/s].
+        tilt_rate: d(theta_3^des)/dt [rad/s].
+        pan_acc: d^2(theta_2^des)/dt^2 [rad/s^2].
+        tilt_acc: d^2(theta_3^des)/dt^2 [rad/s^2].
+    """
+
+    pan: float
+    tilt: float
+    pan_rate: float
+    tilt_rate: float
+    pan_acc: float
+    tilt_acc: float
+
+
+def wrap_angle(angle: float) -> float:
+    """Wrap an angle to (-pi, pi], the shortest way round.
+
+    Args:
+        angle: Angle [rad].
+
+    Returns:
+        The equivalent angle in (-pi, pi] [rad].
+    """
+    wrapped = math.remainder(angle, math.tau)  # in [-pi, pi]
+    return math.pi if wrapped == -math.pi else wrapped
+
+
+class PointingIK:
+    """Desired pan and tilt towards a fixed target (Eq. 6, corrected).
+
+    Args:
+        target_in_world: Target position ``(x, y, z)`` in the world [m].
+        pivot_height: Height of the pan/tilt pivot above the platform
+            reference point [m] (``robot.parameters.pivot_height``).
+
+    Raises:
+        InvalidInputError: If the target is not 3 finite numbers, or the
+            pivot height is not finite.
+    """
+
+    def __init__(self, target_in_world: Sequence[float], pivot_height: float) -> None:
+        if len(target_in_world) != 3:
+            raise InvalidInputError(
+                "target_in_world", target_in_world, "(x, y, z) in m"
+            )
+        self.target_in_world = tuple(
+            require_finite(f"target_in_world[{i}]", v)
+            for i, v in enumerate(target_in_world)
+        )
+        self.pivot_height = require_finite("pivot_height", pivot_height)
+
+    def reference(self, platform: PlatformState) -> PointingReference:
+        """The desired arm trajectory at the platform's state.
+
+        Args:
+            platform: Platform pose, velocity and acceleration (finite: the
+                platform trajectory guarantees it).
+
+        Returns:
+            Desired angles, rates and accelerations.
+
+        Raises:
+            PointingSingularityError: If the target lies on the pan axis
+                (closer to it than ``MIN_HORIZONTAL_DISTANCE``): pan is
+                undefined there.
+        """
+        tx, ty, tz = self.target_in_world
+        x, y, heading = platform.x, platform.y, platform.heading
+        yaw_rate = platform.yaw_rate
+        # Target relative to the pivot, and its derivatives (the target is
+        # fixed: minus the platform's world velocity and acceleration).
+        dx, dy, dz = tx - x, ty - y, tz - self.pivot_height
+        px, py, pax, pay = motion_in_world(
+            heading, platform.speed, yaw_rate, platform.acceleration
+        )
+        vx, vy, ax, ay = -px, -py, -pax, -pay
+
+        rho2 = dx * dx + dy * dy
+        rho = math.sqrt(rho2)
+        if rho < MIN_HORIZONTAL_DISTANCE:
+            raise PointingSingularityError(
+                "target_in_world",
+                (tx, ty, tz),
+                f"a point at least {MIN_HORIZONTAL_DISTANCE} m off the pan axis "
+                f"(the vertical through the pivot at ({x:.6g}, {y:.6g}, "
+                f"{self.pivot_height:.6g}) m)",
+                f"horizontal distance {rho:.3g} m: pan is undefined",
+            )
+
+        # Azimuth phi = atan2(dy, dx): pan = phi - heading.
+        cross = dx * vy - dy * vx
+        phi_rate = cross / rho2
+        dot = dx * vx + dy * vy
+        phi_acc = (dx * ay - dy * ax) / rho2 - 2.0 * dot * cross / (rho2 * rho2)
+
+        # Elevation = atan2(dz, rho) with dz constant.
+        dist2 = rho2 + dz * dz
+        rho_rate = dot / rho
+        rho_acc = (vx * vx + vy * vy + dx * ax + dy * ay - rho_rate * rho_rate) / rho
+        tilt_rate = -dz * rho_rate / dist2
+        tilt_acc = -dz * rho_acc / dist2 + 2.0 * dz * rho * rho_rate * rho_rate / (
+            dist2 * dist2
+        )
+        return PointingReference(
+            wrap_angle(math.atan2(dy, dx) - heading),
+            math.atan2(dz, rho),
+            phi_rate - yaw_rate,
+            tilt_rate,
+            phi_acc - platform.yaw_acceleration,
+            tilt_acc,
+        )

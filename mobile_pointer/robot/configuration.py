@@ -1,0 +1,54 @@
+"""Configuration layout: our 5 coordinates and Pinocchio's 7-vector.
+
+A configuration is ``q = (x, y, heading, pan, tilt)`` [m, m, rad, rad, rad]
+in URDF joint order; ``v`` is its time derivative (Pinocchio's velocity
+vector). Pinocchio stores the continuous joints (heading, pan) as
+``(cos, sin)`` pairs, so its configuration has 7 numbers.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+
+__all__ = [
+    "ARM_JOINTS",
+    "CONFIGURATION_NAMES",
+    "NQ_PINOCCHIO",
+    "PLATFORM_JOINTS",
+    "to_pinocchio",
+]
+
+#: Names of the five configuration coordinates, in URDF/Pinocchio joint order.
+CONFIGURATION_NAMES = ("x", "y", "heading", "pan", "tilt")
+#: Actuated arm joints, in order (pan = theta_2, tilt = theta_3 of the paper).
+ARM_JOINTS = ("pan", "tilt")
+#: Prescribed platform joints of the URDF.
+PLATFORM_JOINTS = ("platform_x", "platform_y", "platform_heading")
+#: Size of Pinocchio's configuration vector for this robot.
+NQ_PINOCCHIO = 7
+
+
+def to_pinocchio(
+    q: Sequence[float] | np.ndarray, out: np.ndarray | None = None
+) -> np.ndarray:
+    """Convert ``(x, y, heading, pan, tilt)`` to Pinocchio's configuration.
+
+    Args:
+        q: Configuration, 5 numbers.
+        out: Optional array of shape (7,) to write into (no allocation).
+
+    Returns:
+        ``(x, y, cos heading, sin heading, cos pan, sin pan, tilt)``.
+    """
+    qp = np.empty(NQ_PINOCCHIO) if out is None else out
+    qp[0] = q[0]
+    qp[1] = q[1]
+    qp[2] = math.cos(q[2])
+    qp[3] = math.sin(q[2])
+    qp[4] = math.cos(q[3])
+    qp[5] = math.sin(q[3])
+    qp[6] = q[4]
+    return qp

@@ -1,0 +1,194 @@
+"""The robot: one URDF, read by Pinocchio and yourdfpy.
+
+:func:`load_robot` builds the Pinocchio model and visual geometry and the
+yourdfpy URDF from one file, checks that it describes the 5-DoF pan/tilt
+mobile manipulator this package expects, and reads every physical parameter
+and limit. Nothing else in the package holds a physical constant.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from xml.etree import ElementTree
+
+import numpy as np
+import pinocchio as pin
+import yourdfpy
+
+from ..errors import RobotDescriptionError
+from .configuration import ARM_JOINTS, to_pinocchio
+from .parameters import (
+    GEOMETRY_TOLERANCE,
+    hand_model_problem,
+    joint_limits,
+    read_parameters,
+    require_limit_tag,
+)
+
+__all__ = ["Robot", "default_urdf_path", "load_robot"]
+
+# (joint, URDF type, axis in its parent frame). The kinematics of this package
+# (pointing IK, D-H chain, hand-derived dynamics) is written for this layout.
+_EXPECTED_JOINTS = (
+    ("platform_x", "prismatic", (1.0, 0.0, 0.0)),
+    ("platform_y", "prismatic", (0.0, 1.0, 0.0)),
+    ("platform_heading", "continuous", (0.0, 0.0, 1.0)),
+    ("pan", "continuous", (0.0, 0.0, 1.0)),
+    ("tilt", "revolute", (0.0, -1.0, 0.0)),
+)
+_EXPECTED_LINKS = ("world", "platform", "pan_link", "arm", "arm_tip")
+
+
+def default_urdf_path() -> Path:
+    """Return the path of the package's URDF.
+
+    A wheel carries ``robot_description/`` inside the package; a source
+    checkout keeps it at the repository root.
+    """
+    package = Path(__file__).resolve().parents[1]
+    for candidate in (package, package.parent):
+        urdf = candidate / "robot_description" / "mobile_pointer.urdf"
+        if urdf.is_file():
+            return urdf
+    return package.parent / "robot_description" / "mobile_pointer.urdf"
+
+
+class Robot:
+    """The mobile manipulator, as read from one URDF file.
+
+    Attributes:
+        urdf_path: The file the robot was read from.
+        urdf: The yourdfpy view of the file (structure, visuals, limits).
+        model: Pinocchio model (nq = 7, nv = 5).
+        data: Pinocchio data for :attr:`model`.
+        visual_model: Pinocchio visual geometry model.
+        parameters: Physical parameters read from the file.
+        arm_limits: ``{"pan": JointLimits, "tilt": JointLimits}``, from the
+            Pinocchio model (``effortLimit``, ``velocityLimit``, position
+            limits).
+    """
+
+    def __init__(self, urdf_path: Path) -> None:
+        self.urdf_path = Path(urdf_path)
+        self.urdf = _load_yourdfpy(self.urdf_path)
+        _check_structure(self.urdf)
+        for name in ARM_JOINTS:
+            require_limit_tag(self.urdf, name)
+        try:  # Pinocchio and coal raise bare ValueErrors naming no element
+            self.model, self.visual_model = pin.buildModelsFromUrdf(
+                str(self.urdf_path), geometry_types=[pin.GeometryType.VISUAL]
+            )
+        except (ValueError, RuntimeError) as exc:
+            raise RobotDescriptionError(
+                str(self.urdf_path), f"Pinocchio cannot build it: {exc}"
+            ) from None
+        self.arm_limits = {name: joint_limits(self.model, name) for name in ARM_JOINTS}
+        self.data = self.model.createData()
+        self.parameters = read_parameters(self.model, self.urdf)
+        self._model_assumption_problem = hand_model_problem(self.model)
+
+    def __repr__(self) -> str:
+        return f"Robot(urdf_path={str(self.urdf_path)!r})"
+
+    def frame_in_world(self, q: np.ndarray, frame: str = "arm_tip") -> np.ndarray:
+        """Pose of a URDF frame in the world, by Pinocchio forward kinematics.
+
+        Args:
+            q: Configuration ``(x, y, heading, pan, tilt)``, shape (5,).
+            frame: Name of a URDF link or joint frame.
+
+        Returns:
+            Homogeneous transform, shape (4, 4).
+
+        Raises:
+            RobotDescriptionError: If the frame does not exist.
+        """
+        if not self.model.existFrame(frame):
+            names = sorted({f.name for f in self.model.frames})
+            raise RobotDescriptionError(frame, f"no such frame; frames are {names}")
+        frame_id = self.model.getFrameId(frame)
+        pin.framesForwardKinematics(self.model, self.data, to_pinocchio(q))
+        return self.data.oMf[frame_id].homogeneous.copy()
+
+    def require_hand_model(self) -> None:
+        """Raise if the URDF breaks an assumption of the hand-derived model.
+
+        Raises:
+            ModelAssumptionError: Naming the element and the assumption.
+        """
+        if self._model_assumption_problem is not None:
+            raise self._model_assumption_problem
+
+
+def load_robot(urdf_path: str | Path | None = None) -> Robot:
+    """Load the mobile manipulator.
+
+    Args:
+        urdf_path: URDF file to read; the package's own robot by default.
+
+    Returns:
+        The robot, with Pinocchio and yourdfpy models of the same file.
+
+    Raises:
+        RobotDescriptionError: If the file is missing or unreadable, or a
+            link or joint is missing or of the wrong type or axis.
+    """
+    return Robot(Path(urdf_path) if urdf_path is not None else default_urdf_path())
+
+
+def _load_yourdfpy(path: Path) -> yourdfpy.URDF:
+    if not path.is_file():
+        raise RobotDescriptionError(str(path), "URDF file not found")
+    # yourdfpy recovers silently from broken XML: parse strictly first, and
+    # name missing elements before its own, less specific, errors.
+    try:
+        root = ElementTree.parse(path).getroot()
+    except ElementTree.ParseError as exc:
+        raise RobotDescriptionError(str(path), f"not well-formed XML: {exc}") from None
+    for tag, expected in (
+        ("link", _EXPECTED_LINKS),
+        ("joint", [j[0] for j in _EXPECTED_JOINTS]),
+    ):
+        present = sorted(e.get("name", "") for e in root.iter(tag))
+        for name in expected:
+            if name not in present:
+                raise RobotDescriptionError(
+                    f"{tag} '{name}'", f"missing in {path}; {tag}s are {present}"
+                )
+    try:
+        return yourdfpy.URDF.load(str(path), build_scene_graph=True, load_meshes=False)
+    except Exception as exc:  # yourdfpy raises many types on bad URDF
+        raise RobotDescriptionError(str(path), f"cannot read URDF: {exc}") from exc
+
+
+def _check_structure(urdf: yourdfpy.URDF) -> None:
+    for name, joint_type, axis in _EXPECTED_JOINTS:
+        joint = urdf.joint_map[name]
+        if joint.type != joint_type:
+            raise RobotDescriptionError(
+                f"joint '{name}'", f"type is '{joint.type}', expected '{joint_type}'"
+            )
+        if not np.allclose(joint.axis, axis, rtol=0.0, atol=GEOMETRY_TOLERANCE):
+            raise RobotDescriptionError(
+                f"joint '{name}'", f"axis is {list(joint.axis)}, expected {list(axis)}"
+            )
+        origin = np.eye(4) if joint.origin is None else joint.origin
+        if not np.allclose(
+            origin[:3, :3], np.eye(3), rtol=0.0, atol=GEOMETRY_TOLERANCE
+        ):
+            raise RobotDescriptionError(f"joint '{name}'", "origin must not rotate")
+        offset = origin[:3, 3]
+        allowed = np.array([0.0, 0.0, offset[2]]) if name == "pan" else np.zeros(3)
+        if not np.allclose(offset, allowed, rtol=0.0, atol=GEOMETRY_TOLERANCE):
+            where = (
+                "straight above the platform reference point"
+                if name == "pan"
+                else (
+                    "at its parent's origin (the pan and tilt axes meet at the pivot)"
+                    if name == "tilt"
+                    else "at its parent's origin"
+                )
+            )
+            raise RobotDescriptionError(
+                f"joint '{name}'", f"origin xyz {list(offset)} must be {where}"
+            )

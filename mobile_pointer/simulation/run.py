@@ -1,0 +1,149 @@
+"""One closed-loop run: its sampled trajectory and its summary metrics."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any, NamedTuple
+
+import numpy as np
+
+from ..control import GainSchedule
+from ..robot import ARM_JOINTS, JointLimits
+from .closed_loop import LoopSample
+
+__all__ = ["CSV_COLUMNS", "JointPair", "Run", "uniform_times"]
+
+#: Trajectory CSV columns, in order (SI units, radians). ``pan_des`` is the
+#: desired pan on the same turn as the actual pan (within pi of it), so the
+#: two can be plotted together; the error ``pan_error`` is wrapped.
+CSV_COLUMNS = (
+    "t",
+    *LoopSample._fields[:5],
+    "pan",
+    "tilt",
+    "pan_rate",
+    "tilt_rate",
+    *LoopSample._fields[5:],
+)
+
+
+class JointPair(NamedTuple):
+    """One value per arm joint.
+
+    Attributes:
+        pan: The pan joint's value.
+        tilt: The tilt joint's value.
+    """
+
+    pan: float
+    tilt: float
+
+
+def uniform_times(duration: float, rate: float) -> np.ndarray:
+    """Times ``k / rate`` [s] for k = 0, 1, ... while ``k / rate <= duration``."""
+    count = math.floor(duration * rate + 1e-9) + 1
+    return np.arange(count) / rate
+
+
+@dataclass
+class Run:
+    """One closed-loop run.
+
+    Attributes:
+        name: Gain set (``"optimal"``, ``"riccati"`` or ``"riccati_finite"``).
+        schedule: The gains used.
+        columns: Sampled trajectory, ``CSV_COLUMNS`` -> array (SI, radians).
+        horizon: t_f [s].
+        error_at_tf: Pan and tilt errors at exactly t_f [rad] (signed).
+        e_max: Admissible pan and tilt errors at t_f [rad].
+        rhs_evaluations: Right-hand-side evaluations of the integration.
+        wall_time_s: Integration wall time [s].
+        configuration: ``t -> (x, y, heading, pan, tilt)`` at any time of the
+            run, from the integrator's dense output (for animations).
+        limits: The URDF's arm joint limits (reported against the run; the
+            controller does not saturate).
+    """
+
+    name: str
+    schedule: GainSchedule
+    columns: dict[str, np.ndarray]
+    horizon: float
+    error_at_tf: JointPair
+    e_max: JointPair
+    rhs_evaluations: int
+    wall_time_s: float
+    configuration: Callable[[float], np.ndarray] = field(repr=False)
+    limits: dict[str, JointLimits] = field(default_factory=dict)
+
+    def warnings(self) -> list[str]:
+        """What a user should know: missed tolerance, limits exceeded."""
+        out = []
+        for joint in ARM_JOINTS:
+            error, e_max = (
+                abs(getattr(self.error_at_tf, joint)),
+                getattr(self.e_max, joint),
+            )
+            if error > e_max:
+                out.append(
+                    f"{self.name} gains: |{joint} error| at t_f = {self.horizon:g} s "
+                    f"is {error:.3g} rad, over the admissible {e_max:g} rad"
+                )
+        for joint, limit in self.limits.items():
+            for what, column, most, unit in (
+                ("torque", f"tau_{joint}", limit.effort, "N m"),
+                ("rate", f"{joint}_rate", limit.velocity, "rad/s"),
+            ):
+                peak = float(np.max(np.abs(self.columns[column])))
+                if peak > most:
+                    out.append(
+                        f"{self.name} gains: peak {joint} {what} {peak:.3g} {unit} "
+                        f"exceeds the URDF limit {most:g} {unit} (the controller "
+                        "does not saturate)"
+                    )
+        return out
+
+    def summary(self) -> dict[str, Any]:
+        """The run's entry of ``summary.json``."""
+        c = self.columns
+        after = c["t"] >= self.horizon
+        gains = self.schedule.at(0.0)
+
+        def peak(column: str) -> float:
+            return float(np.max(np.abs(c[column])))
+
+        return {
+            "gains": {
+                "pan": {"kp": gains.kp_pan, "kv": gains.kv_pan},
+                "tilt": {"kp": gains.kp_tilt, "kv": gains.kv_tilt},
+            },
+            "time_varying_gains": self.schedule.time_varying,
+            "tf": self.horizon,
+            "error_at_tf": {j: abs(getattr(self.error_at_tf, j)) for j in ARM_JOINTS},
+            "e_max": self.e_max._asdict(),
+            "tolerance_met_at_tf": all(
+                abs(getattr(self.error_at_tf, j)) <= getattr(self.e_max, j)
+                for j in ARM_JOINTS
+            ),
+            "max_abs_error_after_tf": {
+                j: float(np.max(np.abs(c[f"{j}_error"][after])))
+                if after.any()
+                else None
+                for j in ARM_JOINTS
+            },
+            "peak_torque": {j: peak(f"tau_{j}") for j in ARM_JOINTS},
+            "initial_torque": {j: float(c[f"tau_{j}"][0]) for j in ARM_JOINTS},
+            "effort_limit": {j: lim.effort for j, lim in self.limits.items()},
+            "over_effort_limit": {
+                j: peak(f"tau_{j}") > lim.effort for j, lim in self.limits.items()
+            },
+            "peak_rate": {j: peak(f"{j}_rate") for j in ARM_JOINTS},
+            "velocity_limit": {j: lim.velocity for j, lim in self.limits.items()},
+            "over_velocity_limit": {
+                j: peak(f"{j}_rate") > lim.velocity for j, lim in self.limits.items()
+            },
+            "warnings": self.warnings(),
+            "rhs_evaluations": self.rhs_evaluations,
+            "wall_time_s": self.wall_time_s,
+        }

@@ -1,0 +1,185 @@
+"""Closed-loop simulation: prescribed platform, computed-torque arm (Section 5).
+
+The state ``(pan, tilt, pan_rate, tilt_rate)`` is integrated by
+Dormand-Prince 5(4) (``solve_ivp(method="RK45")``) with
+:class:`~mobile_pointer.simulation.closed_loop.ClosedLoop` as right-hand
+side, then sampled on a uniform grid from the dense output.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from ..control import GAIN_SETS, ComputedTorqueController
+from ..dynamics import PrescribedPlatformPlant, arm_dynamics
+from ..errors import InvalidInputError, PointingSingularityError, ScenarioError
+from ..pointing import PointingIK
+from ..robot import ARM_JOINTS, Robot
+from .closed_loop import ClosedLoop, LoopSample
+from .gain_design import design_gains
+from .run import CSV_COLUMNS, JointPair, Run, uniform_times
+from .schema import Scenario
+
+__all__ = ["PointingSimulation", "simulate"]
+
+
+class PointingSimulation:
+    """The paper's closed loop for one scenario (checked once, run many times).
+
+    Args:
+        robot: The robot (its URDF gives every physical parameter).
+        scenario: The resolved scenario.
+
+    Raises:
+        ScenarioError: If the initial tilt is outside the joint limits, or
+            the target lies on the pan axis or out of the tilt range at t = 0.
+    """
+
+    def __init__(self, robot: Robot, scenario: Scenario) -> None:
+        self.robot = robot
+        self.scenario = scenario
+        params = robot.parameters
+        self.platform = scenario.platform_trajectory(params)
+        self.pointing = PointingIK(scenario.target.position, params.pivot_height)
+        self.plant = PrescribedPlatformPlant(robot.model)
+        self.controller_dynamics = arm_dynamics(robot, scenario.arm.controller_model)
+        tilt0 = scenario.arm.initial_position[1]
+        limits = robot.arm_limits["tilt"]
+        if not limits.lower <= tilt0 <= limits.upper:
+            raise ScenarioError(
+                "arm.initial_position[1]",
+                tilt0,
+                f"a tilt in [{limits.lower}, {limits.upper}] rad (URDF joint limits)",
+            )
+        self.tilt_limits = (limits.lower, limits.upper)
+        try:
+            reference = self.pointing.reference(self.platform.state(0.0))
+        except PointingSingularityError as exc:
+            raise self._singular(exc, "at t = 0 s") from None
+        self._check_reachable(np.zeros(1), np.array([reference.tilt]))
+
+    def _singular(self, exc: PointingSingularityError, when: str) -> ScenarioError:
+        return ScenarioError(
+            "target.position",
+            list(self.pointing.target_in_world),
+            exc.valid,
+            f"{when}: {exc.detail}",
+        )
+
+    def run(self, name: str) -> Run:
+        """Simulate with gain set ``name``.
+
+        Args:
+            name: One of ``GAIN_SETS``.
+
+        Returns:
+            The run.
+
+        Raises:
+            InvalidInputError: For an unknown gain set, naming the valid ones.
+            ScenarioError: If the pan axis passes through the target during
+                the run (pan undefined), or the desired tilt leaves the URDF's
+                tilt limits.
+        """
+        if name not in GAIN_SETS:
+            raise InvalidInputError("gains", name, f"one of {GAIN_SETS}")
+        sc = self.scenario
+        schedule = design_gains(sc, name)
+        loop = ClosedLoop(
+            self.platform,
+            self.pointing,
+            ComputedTorqueController(self.controller_dynamics, schedule),
+            self.plant,
+        )
+        duration = sc.simulation.duration
+        x0 = [*sc.arm.initial_position, *sc.arm.initial_velocity]
+        start = time.perf_counter()
+        try:
+            solution = solve_ivp(
+                loop.rhs,
+                (0.0, duration),
+                x0,
+                method="RK45",
+                rtol=sc.simulation.rtol,
+                atol=sc.simulation.atol,
+                dense_output=True,
+            )
+        except PointingSingularityError as exc:
+            raise self._singular(exc, f"at t = {loop.last_time:.6g} s") from None
+        wall_time = time.perf_counter() - start
+        if not solution.success:
+            raise RuntimeError(f"integration failed ({name}): {solution.message}")
+        dense = solution.sol
+        times = uniform_times(duration, sc.simulation.output_rate)
+        states = dense(times)
+        rows = [loop.sample(t, *states[:, k]) for k, t in enumerate(times)]
+        table = np.array(rows, dtype=float)
+        columns = {name: table[:, k] for k, name in enumerate(LoopSample._fields)}
+        columns.update(
+            t=times,
+            pan=states[0],
+            tilt=states[1],
+            pan_rate=states[2],
+            tilt_rate=states[3],
+        )
+        # The desired pan on the actual pan's turn (the IK gives (-pi, pi]).
+        turns = np.round((columns["pan"] - columns["pan_des"]) / (2.0 * math.pi))
+        columns["pan_des"] = columns["pan_des"] + 2.0 * math.pi * turns
+        at_tf = loop.sample(sc.gains.horizon, *dense(sc.gains.horizon))
+
+        def configuration(t: float) -> np.ndarray:
+            p = self.platform.state(t)
+            pan, tilt, _, _ = dense(t)
+            return np.array([p.x, p.y, p.heading, pan, tilt])
+
+        self._check_reachable(times, columns["tilt_des"])
+        return Run(
+            name=name,
+            schedule=schedule,
+            columns={k: columns[k] for k in CSV_COLUMNS},
+            horizon=sc.gains.horizon,
+            error_at_tf=JointPair(float(at_tf.pan_error), float(at_tf.tilt_error)),
+            e_max=JointPair(sc.gains.pan.e_max, sc.gains.tilt.e_max),
+            rhs_evaluations=int(solution.nfev),
+            wall_time_s=wall_time,
+            configuration=configuration,
+            limits={j: self.robot.arm_limits[j] for j in ARM_JOINTS},
+        )
+
+    def _check_reachable(self, times: np.ndarray, tilt_des: np.ndarray) -> None:
+        """The desired tilt must stay within the URDF's tilt limits."""
+        lower, upper = self.tilt_limits
+        outside = (tilt_des < lower) | (tilt_des > upper)
+        if outside.any():
+            k = int(np.argmax(outside))
+            raise ScenarioError(
+                "target.position",
+                list(self.pointing.target_in_world),
+                f"a target the arm can point at: tilt within [{lower:g}, {upper:g}] "
+                "rad (URDF limits)",
+                f"the desired tilt is {tilt_des[k]:.4g} rad at t = {times[k]:.4g} s",
+            )
+
+
+def simulate(
+    robot: Robot, scenario: Scenario | None = None, gains: str = "optimal"
+) -> Run:
+    """Run one scenario with one gain set.
+
+    Args:
+        robot: The robot.
+        scenario: The resolved scenario (the paper's if None).
+        gains: One of ``GAIN_SETS``.
+
+    Returns:
+        The run.
+
+    Raises:
+        InvalidInputError: For an unknown gain set.
+        ScenarioError: If the scenario cannot be run on this robot.
+    """
+    return PointingSimulation(robot, scenario or Scenario()).run(gains)

@@ -1,0 +1,111 @@
+"""A meshcat window without a server: build a scene, export a static page.
+
+``meshcat.Visualizer()`` always starts meshcat's ZMQ/web server (which, in
+meshcat 0.3.2, listens on every network interface) just to answer
+``static_html()``. :class:`OfflineWindow` keeps the scene tree in process,
+with the same bookkeeping as the server (last ``set_object`` per path wins,
+``delete`` prunes, one animation per node) and writes the same page: the
+meshcat JavaScript bundle and the msgpack-packed commands, inlined. The page
+needs no network and no server.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+from ._meshcat import SceneTree, find_node, meshcat, umsgpack, walk
+from ._meshcat import zmqserver as _server
+
+__all__ = ["OfflineWindow", "offline_visualizer"]
+
+_BUNDLE = Path(_server.VIEWER_ROOT) / "main.min.js"
+_PAGE = """<!DOCTYPE html>
+<html>
+<head><meta charset="utf-8"><title>{title}</title></head>
+<body>
+<div id="meshcat-pane"></div>
+<script>
+{bundle}
+</script>
+<script>
+var viewer = new MeshCat.Viewer(document.getElementById("meshcat-pane"));
+{commands}
+</script>
+<style>
+body {{ margin: 0; }}
+#meshcat-pane {{ width: 100vw; height: 100vh; overflow: hidden; }}
+</style>
+</body>
+</html>
+"""
+
+
+class OfflineWindow:
+    """Stands in for ``meshcat.visualizer.ViewerWindow``; no sockets."""
+
+    web_url = None
+    zmq_url = None
+    server_proc = None
+
+    def __init__(self, title: str = "mobile-pointer") -> None:
+        self.title = title
+        self.tree = SceneTree()
+
+    def send(self, command: Any) -> None:
+        """Record one viewer command (set_object, set_transform, ...)."""
+        data = command.lower()
+        kind = data["type"]
+        path = [part for part in data["path"].split("/") if part]
+        packed = umsgpack.packb(data)
+        if kind == "delete":
+            if not path:
+                self.tree = SceneTree()
+                return
+            parent = find_node(self.tree, path[:-1])
+            if path[-1] in parent:
+                del parent[path[-1]]
+            return
+        node = find_node(self.tree, path)
+        if kind == "set_object":
+            node.object = packed
+            node.properties = []
+        elif kind == "set_transform":
+            node.transform = packed
+        elif kind == "set_property":
+            node.properties.append(packed)
+        elif kind == "set_animation":
+            node.animation = packed
+        else:
+            raise ValueError(f"unsupported meshcat command {kind!r}")
+
+    def commands(self) -> list[bytes]:
+        """Packed commands in the order the server replays them."""
+        out: list[bytes] = []
+        for node in walk(self.tree):
+            if node.object is not None:
+                out.append(node.object)
+            out.extend(node.properties)
+            if node.transform is not None:
+                out.append(node.transform)
+            if node.animation is not None:
+                out.append(node.animation)
+        return out
+
+    def get_scene(self) -> str:
+        """The self-contained HTML page (what ``Visualizer.static_html`` returns)."""
+        commands = "".join(_server.create_command(c) for c in self.commands())
+        return _PAGE.format(
+            title=self.title,
+            bundle=_BUNDLE.read_text(encoding="utf-8"),
+            commands=commands,
+        )
+
+    def wait(self) -> str:
+        """Nothing to wait for."""
+        return "ok"
+
+
+def offline_visualizer(title: str = "mobile-pointer") -> meshcat.Visualizer:
+    """A ``meshcat.Visualizer`` drawing into an :class:`OfflineWindow`."""
+    return meshcat.Visualizer(window=OfflineWindow(title))

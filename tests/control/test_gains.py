@@ -1,0 +1,218 @@
+"""Gains: Table 3 reproduced by computation, and the claims of Section 4.2."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from scipy.integrate import quad, solve_ivp
+from scipy.linalg import solve_continuous_are
+
+from mobile_pointer.control import (
+    FiniteHorizonGains,
+    GainWeights,
+    critically_damped_cost,
+    critically_damped_cost_derivative,
+    critically_damped_gains,
+    riccati_gains,
+)
+
+# Table 3 as printed: (K_p, K_v).
+TABLE_3_OPTIMAL = {
+    "pan": (58.93047120, 15.35323695),
+    "tilt": (39.36845645, 12.54885755),
+}
+TABLE_3_RICCATI = {
+    "pan": (346.4101615, 103.4060942),
+    "tilt": (282.8427125, 102.7895200),
+}
+# Eq. 28 numerators and Table 2 tolerances; e_rate_max = 0.01 rad/s is not
+# printed: the Riccati columns imply it (test below).
+POSITION_WEIGHT = {"pan": 3.0, "tilt": 2.0}
+E_MAX, E_RATE_MAX, HORIZON = 0.005, 0.01, 1.0
+
+
+def _weights(joint):
+    return GainWeights.from_tolerances(E_MAX, E_RATE_MAX, POSITION_WEIGHT[joint])
+
+
+def _significant_digits(value, reference):
+    return -math.log10(abs(value - reference) / abs(reference))
+
+
+@pytest.mark.parametrize("joint", ["pan", "tilt"])
+def test_optimal_gains_reproduce_table_3(joint):
+    """>= 8 significant digits, e_0 = pi ("pointing in opposition"), at rest."""
+    gains = critically_damped_gains(_weights(joint), HORIZON, math.pi, 0.0)
+    kp, kv = TABLE_3_OPTIMAL[joint]
+    assert _significant_digits(gains.kp, kp) >= 8.5
+    assert _significant_digits(gains.kv, kv) >= 8.5
+    assert gains.kv**2 == pytest.approx(4 * gains.kp, rel=1e-15)  # Eq. 25
+
+
+@pytest.mark.parametrize("joint", ["pan", "tilt"])
+def test_riccati_gains_reproduce_table_3(joint):
+    gains = riccati_gains(_weights(joint))
+    kp, kv = TABLE_3_RICCATI[joint]
+    assert _significant_digits(gains.kp, kp) >= 9.5
+    assert _significant_digits(gains.kv, kv) >= 9.5
+
+
+@pytest.mark.parametrize("joint", ["pan", "tilt"])
+def test_riccati_matches_the_closed_form(joint):
+    w = _weights(joint)
+    gains = riccati_gains(w)
+    assert gains.kp == pytest.approx(math.sqrt(w.q_position / w.r_input), rel=1e-13)
+    assert gains.kv == pytest.approx(
+        math.sqrt((w.q_rate + 2 * math.sqrt(w.q_position * w.r_input)) / w.r_input),
+        rel=1e-13,
+    )
+
+
+def test_table_3_riccati_columns_imply_the_unstated_rate_tolerance():
+    """K_v^2 - 2 K_p = q_2 = 1 / e_rate_max^2 for both joints."""
+    for kp, kv in TABLE_3_RICCATI.values():
+        assert 1.0 / math.sqrt(kv**2 - 2 * kp) == pytest.approx(E_RATE_MAX, rel=1e-7)
+
+
+@pytest.mark.parametrize(("e0", "de0"), [(math.pi, 0.0), (0.7, -2.0), (-0.2, 3.0)])
+def test_cost_closed_form_matches_quadrature(e0, de0):
+    w = _weights("pan")
+    for lam in (0.5, 7.68, 40.0):
+        kv, kp = 2 * lam, lam * lam
+
+        def integrand(t, lam=lam, kv=kv, kp=kp):
+            e = (e0 + (de0 + lam * e0) * t) * math.exp(-lam * t)  # Eq. 26
+            de = (de0 - lam * (de0 + lam * e0) * t) * math.exp(-lam * t)
+            u = -kv * de - kp * e
+            return w.q_position * e * e + w.q_rate * de * de + w.r_input * u * u
+
+        reference, _ = quad(integrand, 0.0, HORIZON, epsabs=0, epsrel=1e-13, limit=200)
+        assert critically_damped_cost(lam, w, HORIZON, e0, de0) == pytest.approx(
+            reference, rel=1e-11
+        )
+
+
+def test_eq_26_solves_eq_24_with_critical_damping():
+    lam, e0, de0 = 5.0, 0.4, -1.3
+    solution = solve_ivp(
+        lambda t, x: [x[1], -2 * lam * x[1] - lam**2 * x[0]],
+        (0, 2),
+        [e0, de0],
+        rtol=1e-12,
+        atol=1e-14,
+        dense_output=True,
+    )
+    for t in np.linspace(0, 2, 11):
+        assert solution.sol(t)[0] == pytest.approx(
+            (e0 + (de0 + lam * e0) * t) * math.exp(-lam * t), abs=1e-10
+        )
+
+
+def test_cost_derivative_matches_finite_differences():
+    w = _weights("tilt")
+    for lam, e0, de0 in ((3.0, 1.0, 0.0), (6.27, math.pi, 0.5), (20.0, -0.3, 2.0)):
+        h = 1e-5 * lam
+        fd = (
+            critically_damped_cost(lam + h, w, HORIZON, e0, de0)
+            - critically_damped_cost(lam - h, w, HORIZON, e0, de0)
+        ) / (2 * h)
+        exact = critically_damped_cost_derivative(lam, w, HORIZON, e0, de0)
+        assert exact == pytest.approx(fd, rel=1e-6)
+
+
+def test_optimum_is_a_minimum_and_beats_its_neighbours():
+    w = _weights("pan")
+    gains = critically_damped_gains(w, HORIZON, math.pi)
+    lam = gains.kv / 2
+    best = critically_damped_cost(lam, w, HORIZON, math.pi)
+    for factor in (0.9, 0.99, 1.01, 1.1):
+        assert critically_damped_cost(lam * factor, w, HORIZON, math.pi) > best
+
+
+def test_cost_is_not_quadratic_in_the_gains():
+    """Section 4.2 says J is quadratic in the gains. It grows like K_v^3 (and
+    like K_p^1.5): doubling large gains multiplies J by 8, not 4."""
+    w = _weights("pan")
+    for lam in (1e5, 1e6):
+        ratio = critically_damped_cost(
+            2 * lam, w, HORIZON, 1.0
+        ) / critically_damped_cost(lam, w, HORIZON, 1.0)
+        assert ratio == pytest.approx(8.0, rel=2e-3)
+    # And a quadratic through three points mispredicts a fourth.
+    lams = np.array([4.0, 7.0, 10.0])
+    values = [critically_damped_cost(x, w, HORIZON, 1.0) for x in lams]
+    fit = np.polyfit(2 * lams, values, 2)
+    predicted = np.polyval(fit, 2 * 14.0)
+    assert abs(predicted / critically_damped_cost(14.0, w, HORIZON, 1.0) - 1) > 0.05
+
+
+def test_optimal_gains_do_not_depend_on_the_initial_error_at_rest():
+    w = _weights("pan")
+    reference = critically_damped_gains(w, HORIZON, math.pi)
+    for e0 in (1e-3, 0.785, -2.0, 10.0):
+        assert critically_damped_gains(w, HORIZON, e0).kv == pytest.approx(
+            reference.kv, rel=1e-13
+        )
+    # With an initial error rate they do (the paper's "sensitivity analysis").
+    moving = critically_damped_gains(w, HORIZON, math.pi, de0=0.1 * math.pi)
+    assert moving.kv - reference.kv == pytest.approx(0.15, rel=0.05)
+
+
+def test_finite_horizon_gains_solve_the_riccati_differential_equation():
+    w = _weights("pan")
+    finite = FiniteHorizonGains(w, HORIZON)
+    q, r = w.matrices()
+    a = np.array([[0.0, 1.0], [0.0, 0.0]])
+    b = np.array([[0.0], [1.0]])
+    h = 1e-6
+    for t in (0.1, 0.5, 0.9, 0.99):
+        p = finite.riccati(t)
+        dp = (finite.riccati(t + h) - finite.riccati(t - h)) / (2 * h)
+        residual = dp + a.T @ p + p @ a - p @ b @ np.linalg.solve(r, b.T) @ p + q
+        assert np.abs(residual).max() < 1e-6 * np.abs(q).max()
+    assert finite.at(HORIZON).kp == 0.0 and finite.at(HORIZON).kv == 0.0
+    # A long horizon approaches the algebraic solution at its start.
+    long = FiniteHorizonGains(w, 20.0)
+    p_inf = solve_continuous_are(a, b, q, r)
+    np.testing.assert_allclose(long.riccati(0.0), p_inf, rtol=1e-8)
+
+
+def test_finite_horizon_gains_are_optimal_for_every_initial_condition():
+    """Section 4.2 says finite-horizon gains depend on the initial conditions.
+    One schedule K(t), computed without them, attains the optimal cost
+    x0^T P(0) x0 from every x0."""
+    w = _weights("tilt")
+    finite = FiniteHorizonGains(w, HORIZON)
+
+    def closed_loop(t, x):
+        g = finite.at(t)
+        u = -g.kp * x[0] - g.kv * x[1]
+        cost = w.q_position * x[0] ** 2 + w.q_rate * x[1] ** 2 + w.r_input * u * u
+        return [x[1], u, cost]
+
+    for x0 in ([math.pi, 0.0], [0.1, -2.0], [-0.5, 1.0]):
+        sol = solve_ivp(
+            closed_loop,
+            (0, HORIZON),
+            [*x0, 0.0],
+            method="DOP853",
+            rtol=1e-11,
+            atol=1e-12,
+        )
+        optimal = np.array(x0) @ finite.riccati(0.0) @ np.array(x0)
+        assert sol.y[2, -1] == pytest.approx(optimal, rel=1e-6)
+
+
+def test_bad_weights_and_horizons_are_named():
+    from mobile_pointer.errors import InvalidInputError
+
+    with pytest.raises(InvalidInputError, match="e_max = 0"):
+        GainWeights.from_tolerances(0.0, 0.01)
+    with pytest.raises(InvalidInputError, match="horizon = -1"):
+        critically_damped_gains(_weights("pan"), -1.0, 1.0)
+    with pytest.raises(InvalidInputError, match="not both zero"):
+        critically_damped_gains(_weights("pan"), 1.0, 0.0, 0.0)
+    with pytest.raises(InvalidInputError, match="q_rate = nan"):
+        GainWeights(1.0, math.nan, 1.0)
