@@ -8,6 +8,8 @@ mobile robot". The data flow, bottom to top: :mod:`~mobile_pointer.robot`,
 :mod:`~mobile_pointer.paper` checks the paper.
 """
 
+from importlib.metadata import PackageNotFoundError, version
+
 from .control import GAIN_SETS
 from .dynamics import ArmMatrices, arm_dynamics, platform_reactions
 from .errors import (
@@ -57,4 +59,7 @@ __all__ = [
     "wrap_angle",
 ]
 
-__version__ = "0.2.0"
+try:  # one source: pyproject.toml, through the installed metadata
+    __version__ = version("mobile-pointer")
+except PackageNotFoundError:  # pragma: no cover - a bare source tree
+    __version__ = "0+unknown"

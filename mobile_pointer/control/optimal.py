@@ -15,7 +15,7 @@ import numpy as np
 from scipy.optimize import brentq
 from scipy.special import gammainc
 
-from ..errors import InvalidInputError, require_finite
+from ..errors import InvalidInputError, require_finite, require_positive
 
 __all__ = [
     "GainWeights",
@@ -42,9 +42,7 @@ class GainWeights:
 
     def __post_init__(self) -> None:
         for name in ("q_position", "q_rate", "r_input"):
-            value = require_finite(name, getattr(self, name))
-            if not value > 0.0:
-                raise InvalidInputError(name, value, "a weight > 0")
+            require_positive(name, getattr(self, name), "a weight")
 
     @classmethod
     def from_tolerances(
@@ -65,8 +63,7 @@ class GainWeights:
             input_weight: r (1 in Eq. 28).
         """
         for name, value in (("e_max", e_max), ("e_rate_max", e_rate_max)):
-            if not require_finite(name, value) > 0.0:
-                raise InvalidInputError(name, value, "a tolerance > 0")
+            require_positive(name, value, "a tolerance")
         return cls(
             position_weight / e_max**2, rate_weight / e_rate_max**2, input_weight
         )
@@ -120,6 +117,19 @@ def _signal_factors(lam: float, e0: float, de0: float) -> list[tuple[float, ...]
     ]
 
 
+def _weighted_signals(
+    weights: GainWeights, lam: float, e0: float, de0: float
+) -> list[tuple[float, tuple[float, ...]]]:
+    """Each signal of J (e, e', w) with its weight (q_1, q_2, r)."""
+    return list(
+        zip(
+            (weights.q_position, weights.q_rate, weights.r_input),
+            _signal_factors(lam, e0, de0),
+            strict=True,
+        )
+    )
+
+
 def critically_damped_cost(
     lam: float, weights: GainWeights, horizon: float, e0: float, de0: float = 0.0
 ) -> float:
@@ -137,11 +147,7 @@ def critically_damped_cost(
     """
     moments = _moments(lam, horizon, 3)
     total = 0.0
-    for weight, (p0, p1, _, _) in zip(
-        (weights.q_position, weights.q_rate, weights.r_input),
-        _signal_factors(lam, e0, de0),
-        strict=True,
-    ):
+    for weight, (p0, p1, _, _) in _weighted_signals(weights, lam, e0, de0):
         total += weight * (
             p0 * p0 * moments[0] + 2.0 * p0 * p1 * moments[1] + p1 * p1 * moments[2]
         )
@@ -154,11 +160,7 @@ def critically_damped_cost_derivative(
     """dJ/dlam in closed form (uses dI_n/dlam = -2 I_(n+1)); same arguments."""
     moments = _moments(lam, horizon, 4)
     total = 0.0
-    for weight, (p0, p1, d0, d1) in zip(
-        (weights.q_position, weights.q_rate, weights.r_input),
-        _signal_factors(lam, e0, de0),
-        strict=True,
-    ):
+    for weight, (p0, p1, d0, d1) in _weighted_signals(weights, lam, e0, de0):
         total += weight * (
             2.0
             * (
