@@ -90,6 +90,9 @@ class ArmCommand(NamedTuple):
     tilt_error: float
 
 
+_make_command = ArmCommand._make  # the hot path's constructor
+
+
 class GainSchedule:
     """Pan and tilt gains, constant or time-varying.
 
@@ -165,9 +168,11 @@ class ComputedTorqueController:
             tilt_acc_des - kv_tilt * (v[4] - tilt_rate_des) - kp_tilt * tilt_error
         )
         m11, m12, m22, h1, h2 = self.dynamics(q, v, platform_acceleration)
-        return ArmCommand(
-            m11 * pan_cmd + m12 * tilt_cmd + h1,
-            m12 * pan_cmd + m22 * tilt_cmd + h2,
-            pan_error,
-            tilt_error,
+        return _make_command(
+            (
+                m11 * pan_cmd + m12 * tilt_cmd + h1,
+                m12 * pan_cmd + m22 * tilt_cmd + h2,
+                pan_error,
+                tilt_error,
+            )
         )

@@ -62,6 +62,9 @@ class ArmMatrices(NamedTuple):
         return np.array([self.h_pan, self.h_tilt])
 
 
+_make_matrices = ArmMatrices._make  # the hot path's constructor
+
+
 class ArmTerms(NamedTuple):
     """The entries of M_M and h_M (Eqs. 15-17), h split into named terms.
 
@@ -166,12 +169,14 @@ class PinocchioArmDynamics:
         a[2] = platform_acceleration[2]
         mass = pin.crba(self.model, self.data, qp)  # full symmetric in pin >= 4
         bias = pin.rnea(self.model, self.data, qp, v, a)
-        return ArmMatrices(
-            mass.item(3, 3),
-            mass.item(3, 4),
-            mass.item(4, 4),
-            bias.item(3),
-            bias.item(4),
+        return _make_matrices(
+            (
+                mass.item(3, 3),
+                mass.item(3, 4),
+                mass.item(4, 4),
+                bias.item(3),
+                bias.item(4),
+            )
         )
 
 

@@ -87,6 +87,10 @@ class PlatformState(NamedTuple):
         )[2:]
 
 
+_make_state = PlatformState._make  # the hot path's constructor (no Python frame)
+_INF = math.inf
+
+
 class PlatformTrajectory:
     """The platform's prescribed motion, at any time t >= 0.
 
@@ -130,24 +134,25 @@ class PlatformTrajectory:
         Raises:
             InvalidInputError: If t is negative or not finite.
         """
-        if not 0.0 <= t < math.inf:
+        if not 0.0 <= t < _INF:
             raise InvalidInputError("t", t, "a finite time >= 0 s")
         distance, heading, speed, yaw_rate, acc, yaw_acc = self._path(t)
         x, y = self._position(t, heading, speed, yaw_rate)
-        return PlatformState(t, x, y, heading, speed, yaw_rate, acc, yaw_acc, distance)
+        return _make_state((t, x, y, heading, speed, yaw_rate, acc, yaw_acc, distance))
 
     def _path(self, t: float) -> tuple[float, float, float, float, float, float]:
         """``(s, heading, speed, yaw_rate, acceleration, yaw_acceleration)``."""
-        wheels = self.profile.evaluate(t)
+        # Unpacked in WheelState order: angles, speeds, accelerations (r, l).
+        ar, al, wr, wl, dwr, dwl = self.profile.evaluate(t)
         half_r = 0.5 * self.wheel_radius
         ratio = self.wheel_radius / self.track
         return (
-            half_r * (wheels.right_angle + wheels.left_angle),
-            self.initial_pose[2] + ratio * (wheels.right_angle - wheels.left_angle),
-            half_r * (wheels.right_speed + wheels.left_speed),
-            ratio * (wheels.right_speed - wheels.left_speed),
-            half_r * (wheels.right_acceleration + wheels.left_acceleration),
-            ratio * (wheels.right_acceleration - wheels.left_acceleration),
+            half_r * (ar + al),
+            self.initial_pose[2] + ratio * (ar - al),
+            half_r * (wr + wl),
+            ratio * (wr - wl),
+            half_r * (dwr + dwl),
+            ratio * (dwr - dwl),
         )
 
     def _world_derivatives(self, t: float) -> tuple[float, float, float, float]:

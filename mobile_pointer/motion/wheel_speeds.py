@@ -42,6 +42,9 @@ class WheelState(NamedTuple):
     left_acceleration: float
 
 
+_make_wheels = WheelState._make  # the hot path's constructor
+
+
 class WheelSpeedProfile:
     """Right/left wheel angular speeds, smoothly blended between knots.
 
@@ -123,7 +126,7 @@ class WheelSpeedProfile:
             tau = t - self.times[-1]
             r0, l0 = self._angle_at_knot[-1]
             wr, wl = self.right[-1], self.left[-1]
-            return WheelState(r0 + wr * tau, l0 + wl * tau, wr, wl, 0.0, 0.0)
+            return _make_wheels((r0 + wr * tau, l0 + wl * tau, wr, wl, 0.0, 0.0))
         t0, t1 = self.times[i], self.times[i + 1]
         dt = t1 - t0
         u = (t - t0) / dt
@@ -136,13 +139,15 @@ class WheelSpeedProfile:
         dr = self.right[i + 1] - self.right[i]
         dl = self.left[i + 1] - self.left[i]
         elapsed = t - t0
-        return WheelState(
-            r0 + self.right[i] * elapsed + dr * step_integral,
-            l0 + self.left[i] * elapsed + dl * step_integral,
-            self.right[i] + dr * step,
-            self.left[i] + dl * step,
-            dr * step_rate,
-            dl * step_rate,
+        return _make_wheels(
+            (
+                r0 + self.right[i] * elapsed + dr * step_integral,
+                l0 + self.left[i] * elapsed + dl * step_integral,
+                self.right[i] + dr * step,
+                self.left[i] + dl * step,
+                dr * step_rate,
+                dl * step_rate,
+            )
         )
 
 

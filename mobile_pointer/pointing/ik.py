@@ -42,6 +42,9 @@ class PointingReference(NamedTuple):
     tilt_acc: float
 
 
+_make_reference = PointingReference._make  # the hot path's constructor
+
+
 def wrap_angle(angle: float) -> float:
     """Wrap an angle to (-pi, pi], the shortest way round.
 
@@ -95,14 +98,11 @@ class PointingIK:
                 undefined there.
         """
         tx, ty, tz = self.target_in_world
-        x, y, heading = platform.x, platform.y, platform.heading
-        yaw_rate = platform.yaw_rate
+        _, x, y, heading, speed, yaw_rate, acc, yaw_acc, _ = platform
         # Target relative to the pivot, and its derivatives (the target is
         # fixed: minus the platform's world velocity and acceleration).
         dx, dy, dz = tx - x, ty - y, tz - self.pivot_height
-        px, py, pax, pay = motion_in_world(
-            heading, platform.speed, yaw_rate, platform.acceleration
-        )
+        px, py, pax, pay = motion_in_world(heading, speed, yaw_rate, acc)
         vx, vy, ax, ay = -px, -py, -pax, -pay
 
         rho2 = dx * dx + dy * dy
@@ -131,11 +131,13 @@ class PointingIK:
         tilt_acc = -dz * rho_acc / dist2 + 2.0 * dz * rho * rho_rate * rho_rate / (
             dist2 * dist2
         )
-        return PointingReference(
-            wrap_angle(math.atan2(dy, dx) - heading),
-            math.atan2(dz, rho),
-            phi_rate - yaw_rate,
-            tilt_rate,
-            phi_acc - platform.yaw_acceleration,
-            tilt_acc,
+        return _make_reference(
+            (
+                wrap_angle(math.atan2(dy, dx) - heading),
+                math.atan2(dz, rho),
+                phi_rate - yaw_rate,
+                tilt_rate,
+                phi_acc - yaw_acc,
+                tilt_acc,
+            )
         )

@@ -62,6 +62,9 @@ class LoopSample(NamedTuple):
     tilt_acc: float
 
 
+_make_sample = LoopSample._make  # the hot path's constructor
+
+
 class ClosedLoop:
     """Platform, pointing IK, controller and plant, evaluated together.
 
@@ -94,26 +97,17 @@ class ClosedLoop:
         """Everything at time t [s] for the arm state given [rad, rad/s]."""
         self.last_time = t
         p = self.platform.state(t)
+        _, x, y, heading, speed, yaw_rate, acc, yaw_acc, _ = p
         reference = self.pointing.reference(p)
-        vx, vy, ax, ay = motion_in_world(p.heading, p.speed, p.yaw_rate, p.acceleration)
+        vx, vy, ax, ay = motion_in_world(heading, speed, yaw_rate, acc)
         q, v, a = self._q, self._v, self._a
-        q[0], q[1], q[2], q[3], q[4] = p.x, p.y, p.heading, pan, tilt
-        v[0], v[1], v[2], v[3], v[4] = vx, vy, p.yaw_rate, pan_rate, tilt_rate
-        a[0], a[1], a[2] = ax, ay, p.yaw_acceleration
+        q[0], q[1], q[2], q[3], q[4] = x, y, heading, pan, tilt
+        v[0], v[1], v[2], v[3], v[4] = vx, vy, yaw_rate, pan_rate, tilt_rate
+        a[0], a[1], a[2] = ax, ay, yaw_acc
         command = self.controller.command(t, q, v, a, reference)
-        pan_acc, tilt_acc = self.plant.arm_acceleration(
-            q, v, a, (command.tau_pan, command.tau_tilt)
-        )
-        return LoopSample(
-            p.x,
-            p.y,
-            p.heading,
-            p.speed,
-            p.yaw_rate,
-            *reference,
-            *command,
-            pan_acc,
-            tilt_acc,
+        pan_acc, tilt_acc = self.plant.arm_acceleration(q, v, a, command[:2])
+        return _make_sample(
+            (x, y, heading, speed, yaw_rate, *reference, *command, pan_acc, tilt_acc)
         )
 
     def rhs(self, t: float, state: np.ndarray) -> tuple[float, float, float, float]:
