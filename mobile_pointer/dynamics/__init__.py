@@ -4,14 +4,12 @@ from .arm import (
     DYNAMICS_METHODS,
     AnalyticArmDynamics,
     ArmDynamics,
-    ArmMatrices,
-    ArmTerms,
     PinocchioArmDynamics,
     arm_dynamics,
-    hand_derived_terms,
 )
 from .plant import PrescribedPlatformPlant
 from .reactions import PlatformReactions, platform_reactions
+from .terms import ArmMatrices, ArmTerms, hand_derived_terms
 
 __all__ = [
     "DYNAMICS_METHODS",

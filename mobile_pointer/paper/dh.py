@@ -126,13 +126,9 @@ def dh_end_effector_in_world(q: np.ndarray, parameters: RobotParameters) -> np.n
 
 
 def tip_in_world_from_dh(q: np.ndarray, parameters: RobotParameters) -> np.ndarray:
-    """Pose of the URDF ``arm_tip`` frame in the world, by the D-H chain.
+    """The URDF ``arm_tip`` pose in the world, shape (4, 4), by the D-H chain.
 
-    Args:
-        q: Configuration ``(x, y, heading, pan, tilt)``.
-        parameters: Robot parameters.
-
-    Returns:
-        Homogeneous transform, shape (4, 4).
+    Same arguments as :func:`dh_end_effector_in_world`; frame 5 is turned into
+    the URDF's tip axes by ``TIP_FROM_DH_TOOL``.
     """
     return dh_end_effector_in_world(q, parameters) @ TIP_FROM_DH_TOOL.T
