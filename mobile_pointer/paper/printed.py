@@ -2,7 +2,7 @@
 
 These transcriptions exist to measure the paper's errata: ``mobile-pointer
 check`` and ``tests/test_errata.py`` compare them, term by term, with the
-corrected model of :mod:`mobile_pointer.dynamics.arm` and with Pinocchio. The
+corrected model of :mod:`mobile_pointer.dynamics.terms` and with Pinocchio. The
 symbols follow the paper: theta_1 heading, theta_2 pan, theta_3 tilt, I_2 the
 arm's transverse inertia (the paper has no axial inertia). The trigonometric
 products are kept unsimplified, as printed. Every discrepancy is listed in
