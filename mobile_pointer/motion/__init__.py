@@ -12,6 +12,16 @@ from .path_state import (
     world_state_from_path,
 )
 from .platform import PlatformState, PlatformTrajectory, motion_in_world
+from .tables import read_table
+from .targets import (
+    ConstantVelocityTarget,
+    FixedTarget,
+    OrbitTarget,
+    TargetState,
+    TargetTrajectory,
+    WaypointTarget,
+    target_from_csv,
+)
 from .wheel_speeds import (
     MAX_TIME,
     WheelSpeedProfile,
@@ -22,14 +32,22 @@ from .wheel_speeds import (
 __all__ = [
     "MAX_TIME",
     "NONHOLONOMIC_TOLERANCE",
+    "ConstantVelocityTarget",
+    "FixedTarget",
+    "OrbitTarget",
     "PathState",
     "PlatformState",
     "PlatformTrajectory",
+    "TargetState",
+    "TargetTrajectory",
+    "WaypointTarget",
     "WheelSpeedProfile",
     "WheelState",
     "default_wheel_speed_profile",
     "motion_in_world",
     "path_state_from_world",
+    "read_table",
+    "target_from_csv",
     "validate_state",
     "world_state_from_path",
 ]

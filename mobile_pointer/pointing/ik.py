@@ -3,8 +3,8 @@
 With the pivot at ``p = (x, y, h)`` and ``d = target - p``:
 ``pan_des = wrap(atan2(d_y, d_x) - heading)``, ``tilt_des = atan2(d_z,
 hypot(d_x, d_y))``; rates and accelerations in closed form from the
-platform's motion. Eq. 6's errors: ``docs/errata.md``; the derivation:
-``docs/derivations.md``.
+platform's and the target's motion. Eq. 6's errors: ``docs/errata.md``; the
+derivation: ``docs/derivations.md``.
 """
 
 from __future__ import annotations
@@ -14,7 +14,7 @@ from collections.abc import Sequence
 from typing import NamedTuple
 
 from ..errors import InvalidInputError, PointingSingularityError, require_finite
-from ..motion import PlatformState, motion_in_world
+from ..motion import FixedTarget, PlatformState, TargetTrajectory, motion_in_world
 
 __all__ = ["MIN_HORIZONTAL_DISTANCE", "PointingIK", "PointingReference", "wrap_angle"]
 
@@ -59,27 +59,30 @@ def wrap_angle(angle: float) -> float:
 
 
 class PointingIK:
-    """Desired pan and tilt towards a fixed target (Eq. 6, corrected).
+    """Desired pan and tilt towards a target, fixed or moving (Eq. 6, corrected).
 
     Args:
-        target_in_world: Target position ``(x, y, z)`` in the world [m].
+        target: A target trajectory (``motion.targets``), or a fixed position
+            ``(x, y, z)`` in the world [m].
         pivot_height: Height of the pan/tilt pivot above the platform
             reference point [m] (``robot.parameters.pivot_height``).
 
     Raises:
-        InvalidInputError: If the target is not 3 finite numbers, or the
+        InvalidInputError: If a fixed target is not 3 finite numbers, or the
             pivot height is not finite.
     """
 
-    def __init__(self, target_in_world: Sequence[float], pivot_height: float) -> None:
-        if len(target_in_world) != 3:
-            raise InvalidInputError(
-                "target_in_world", target_in_world, "(x, y, z) in m"
-            )
-        self.target_in_world = tuple(
-            require_finite(f"target_in_world[{i}]", v)
-            for i, v in enumerate(target_in_world)
-        )
+    def __init__(
+        self, target: TargetTrajectory | Sequence[float], pivot_height: float
+    ) -> None:
+        if not hasattr(target, "at"):
+            values = list(target)
+            if len(values) != 3:
+                raise InvalidInputError("target_in_world", values, "(x, y, z) in m")
+            for i, v in enumerate(values):
+                require_finite(f"target_in_world[{i}]", v)
+            target = FixedTarget(values)
+        self.target: TargetTrajectory = target
         self.pivot_height = require_finite("pivot_height", pivot_height)
 
     def reference(self, platform: PlatformState) -> PointingReference:
@@ -97,13 +100,13 @@ class PointingIK:
                 (closer to it than ``MIN_HORIZONTAL_DISTANCE``): pan is
                 undefined there.
         """
-        tx, ty, tz = self.target_in_world
-        _, x, y, heading, speed, yaw_rate, acc, yaw_acc, _ = platform
-        # Target relative to the pivot, and its derivatives (the target is
-        # fixed: minus the platform's world velocity and acceleration).
+        t, x, y, heading, speed, yaw_rate, acc, yaw_acc, _ = platform
+        tx, ty, tz, tvx, tvy, tvz, tax, tay, taz = self.target.at(t)
+        # Target relative to the pivot, and its derivatives (the pivot moves
+        # with the platform reference point, in the horizontal plane).
         dx, dy, dz = tx - x, ty - y, tz - self.pivot_height
         px, py, pax, pay = motion_in_world(heading, speed, yaw_rate, acc)
-        vx, vy, ax, ay = -px, -py, -pax, -pay
+        vx, vy, ax, ay = tvx - px, tvy - py, tax - pax, tay - pay
 
         rho2 = dx * dx + dy * dy
         rho = math.sqrt(rho2)
@@ -123,13 +126,20 @@ class PointingIK:
         dot = dx * vx + dy * vy
         phi_acc = (dx * ay - dy * ax) / rho2 - 2.0 * dot * cross / (rho2 * rho2)
 
-        # Elevation = atan2(dz, rho) with dz constant.
+        # Elevation = atan2(dz, rho); the terms in tvz, taz vanish for a
+        # target at constant height (exactly: they add 0.0).
         dist2 = rho2 + dz * dz
         rho_rate = dot / rho
         rho_acc = (vx * vx + vy * vy + dx * ax + dy * ay - rho_rate * rho_rate) / rho
-        tilt_rate = -dz * rho_rate / dist2
-        tilt_acc = -dz * rho_acc / dist2 + 2.0 * dz * rho * rho_rate * rho_rate / (
-            dist2 * dist2
+        tilt_rate = (-dz * rho_rate + rho * tvz) / dist2
+        tilt_acc = (
+            -dz * rho_acc / dist2
+            + 2.0 * dz * rho * rho_rate * rho_rate / (dist2 * dist2)
+            + rho * taz / dist2
+            + 2.0
+            * tvz
+            * (rho_rate * (dz * dz - rho2) - rho * dz * tvz)
+            / (dist2 * dist2)
         )
         return _make_reference(
             (

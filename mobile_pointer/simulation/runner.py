@@ -65,7 +65,7 @@ class PointingSimulation:
     def _singular(self, exc: PointingSingularityError, when: str) -> ScenarioError:
         return ScenarioError(
             "target.position",
-            list(self.pointing.target_in_world),
+            list(self.scenario.target.position),
             exc.valid,
             f"{when}: {exc.detail}",
         )
@@ -158,7 +158,7 @@ class PointingSimulation:
             k = int(np.argmax(outside))
             raise ScenarioError(
                 "target.position",
-                list(self.pointing.target_in_world),
+                list(self.scenario.target.position),
                 f"a target the arm can point at: tilt within [{lower:g}, {upper:g}] "
                 "rad (URDF limits)",
                 f"the desired tilt is {tilt_des[k]:.4g} rad at t = {times[k]:.4g} s",

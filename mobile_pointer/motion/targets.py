@@ -1,0 +1,251 @@
+"""Targets that stand still or move: position, velocity and acceleration at t.
+
+A target trajectory answers ``at(t) -> TargetState`` with exact derivatives
+(no finite differences), so the pointing IK's rates and accelerations carry
+the target's motion. Kinds: fixed, constant velocity, circular orbit, and a
+C^2 cubic spline through timed waypoints (which a CSV file also gives).
+"""
+
+from __future__ import annotations
+
+import bisect
+import math
+from collections.abc import Sequence
+from pathlib import Path
+from typing import NamedTuple, Protocol
+
+import numpy as np
+from scipy.interpolate import CubicSpline
+
+from ..errors import InvalidInputError, require_finite
+from .tables import read_table
+
+__all__ = [
+    "ConstantVelocityTarget",
+    "FixedTarget",
+    "OrbitTarget",
+    "TargetState",
+    "TargetTrajectory",
+    "WaypointTarget",
+    "target_from_csv",
+]
+
+
+class TargetState(NamedTuple):
+    """Target position and its derivatives in the world frame at one instant.
+
+    Attributes:
+        x: Position x [m].
+        y: Position y [m].
+        z: Position z [m].
+        vx: Velocity x [m/s].
+        vy: Velocity y [m/s].
+        vz: Velocity z [m/s].
+        ax: Acceleration x [m/s^2].
+        ay: Acceleration y [m/s^2].
+        az: Acceleration z [m/s^2].
+    """
+
+    x: float
+    y: float
+    z: float
+    vx: float = 0.0
+    vy: float = 0.0
+    vz: float = 0.0
+    ax: float = 0.0
+    ay: float = 0.0
+    az: float = 0.0
+
+
+_make = TargetState._make  # the hot path's constructor
+
+
+class TargetTrajectory(Protocol):
+    """Anything that gives the target's state at a time t >= 0 [s]."""
+
+    def at(self, t: float) -> TargetState:
+        """The target's state at time t [s]."""
+        ...
+
+
+def _point(name: str, values: Sequence[float], count: int = 3) -> tuple[float, ...]:
+    if len(values) != count:
+        raise InvalidInputError(name, list(values), f"{count} numbers")
+    return tuple(require_finite(f"{name}[{i}]", v) for i, v in enumerate(values))
+
+
+class FixedTarget:
+    """A target that stands still (the paper's).
+
+    Args:
+        position: ``(x, y, z)`` in the world [m].
+    """
+
+    def __init__(self, position: Sequence[float]) -> None:
+        self.position = _point("position", position)
+        self._state = TargetState(*self.position)
+
+    def at(self, t: float) -> TargetState:
+        """The (constant) state; t is not used."""
+        return self._state
+
+
+class ConstantVelocityTarget:
+    """A target moving in a straight line at constant velocity.
+
+    Args:
+        position: Position at t = 0 [m].
+        velocity: ``(vx, vy, vz)`` [m/s].
+    """
+
+    def __init__(self, position: Sequence[float], velocity: Sequence[float]) -> None:
+        self.position = _point("position", position)
+        self.velocity = _point("velocity", velocity)
+
+    def at(self, t: float) -> TargetState:
+        """Position ``p0 + v t``, velocity v, zero acceleration."""
+        (x, y, z), (vx, vy, vz) = self.position, self.velocity
+        return _make((x + vx * t, y + vy * t, z + vz * t, vx, vy, vz, 0.0, 0.0, 0.0))
+
+
+class OrbitTarget:
+    """A target on a horizontal circle at constant angular speed.
+
+    Args:
+        centre: ``(x, y)`` of the circle's centre [m].
+        radius: Circle radius [m], > 0.
+        height: z of the circle [m].
+        angular_speed: Counter-clockwise angular speed [rad/s].
+        phase: Angle of the target at t = 0, from world x [rad].
+    """
+
+    def __init__(
+        self,
+        centre: Sequence[float],
+        radius: float,
+        height: float,
+        angular_speed: float,
+        phase: float = 0.0,
+    ) -> None:
+        self.centre = _point("centre", centre, 2)
+        self.radius = require_finite("radius", radius)
+        if not self.radius > 0.0:
+            raise InvalidInputError("radius", radius, "a radius > 0 m")
+        self.height = require_finite("height", height)
+        self.angular_speed = require_finite("angular_speed", angular_speed)
+        self.phase = require_finite("phase", phase)
+
+    def at(self, t: float) -> TargetState:
+        """Position on the circle, its tangential velocity, centripetal acc."""
+        w = self.angular_speed
+        angle = self.phase + w * t
+        c, s = math.cos(angle), math.sin(angle)
+        r = self.radius
+        return _make(
+            (
+                self.centre[0] + r * c,
+                self.centre[1] + r * s,
+                self.height,
+                -r * w * s,
+                r * w * c,
+                0.0,
+                -r * w * w * c,
+                -r * w * w * s,
+                0.0,
+            )
+        )
+
+
+class WaypointTarget:
+    """A target through timed waypoints, joined by a C^2 cubic spline.
+
+    The spline (scipy's ``CubicSpline``, ``bc_type="clamped"``) starts and
+    ends at rest; before the first time and after the last the target stays
+    at its end points. Evaluation reads the spline's coefficients directly.
+
+    Args:
+        times: Waypoint times [s], strictly increasing, at least 2.
+        points: ``(x, y, z)`` at each time [m].
+
+    Raises:
+        InvalidInputError: Naming the first bad time or point.
+    """
+
+    def __init__(
+        self, times: Sequence[float], points: Sequence[Sequence[float]]
+    ) -> None:
+        if len(times) < 2 or len(times) != len(points):
+            raise InvalidInputError(
+                "waypoints",
+                f"{len(times)} times, {len(points)} points",
+                "at least 2 waypoints, one (x, y, z) per time",
+            )
+        self.times = [require_finite(f"times[{i}]", t) for i, t in enumerate(times)]
+        for i in range(1, len(self.times)):
+            if not self.times[i] > self.times[i - 1]:
+                raise InvalidInputError(
+                    f"times[{i}]",
+                    self.times[i],
+                    f"a time > times[{i - 1}] = {self.times[i - 1]:g} s "
+                    "(strictly increasing)",
+                )
+        xyz = np.array([_point(f"points[{i}]", p) for i, p in enumerate(points)])
+        spline = CubicSpline(self.times, xyz, axis=0, bc_type="clamped")
+        # c[k, i, j]: coefficient of (t - t_i)^(3 - k) on segment i, axis j.
+        self._coefficients = [
+            [tuple(spline.c[k, i, :].tolist()) for k in range(4)]
+            for i in range(len(self.times) - 1)
+        ]
+        self._first = TargetState(*xyz[0].tolist())
+        self._last = TargetState(*xyz[-1].tolist())
+
+    def at(self, t: float) -> TargetState:
+        """The spline's value and first two derivatives at t [s]."""
+        times = self.times
+        if t <= times[0]:
+            return self._first
+        if t >= times[-1]:
+            return self._last
+        i = bisect.bisect_right(times, t) - 1
+        h = t - times[i]
+        (a3, a2, a1, a0) = self._coefficients[i]
+        out = []
+        for j in range(3):
+            c3, c2, c1, c0 = a3[j], a2[j], a1[j], a0[j]
+            out.append(((c3 * h + c2) * h + c1) * h + c0)
+        for j in range(3):
+            out.append((3.0 * a3[j] * h + 2.0 * a2[j]) * h + a1[j])
+        for j in range(3):
+            out.append(6.0 * a3[j] * h + 2.0 * a2[j])
+        return _make(out)
+
+
+def target_from_csv(path: str | Path) -> WaypointTarget:
+    """A target trajectory from a CSV file with columns ``t, x, y, z``.
+
+    Args:
+        path: The file (a header line naming the columns, then one row per
+            sample; times strictly increasing).
+
+    Returns:
+        The spline through the samples.
+
+    Raises:
+        InvalidInputError: Naming the file, the row and the column of the
+            first bad value.
+    """
+    table = read_table(path, ("t", "x", "y", "z"), min_rows=2)
+    try:
+        return WaypointTarget(
+            table["t"], list(zip(table["x"], table["y"], table["z"], strict=True))
+        )
+    except InvalidInputError as exc:  # a time out of order: name the row
+        raise InvalidInputError(
+            str(path), exc.value, exc.valid, f"{exc.name} (row {_row(exc.name)})"
+        ) from None
+
+
+def _row(name: str) -> str:
+    """The CSV row of ``times[k]`` (the header is row 1)."""
+    digits = "".join(ch for ch in name if ch.isdigit())
+    return str(int(digits) + 2) if digits else "?"
