@@ -2,7 +2,8 @@
 
 ``u = M_M v + h_M`` (Eq. 18) with ``v = q''_des + K_v (q'_des - q') + K_p
 (q_des - q)`` (Eq. 20) leaves each error obeying ``e'' + K_v e' + K_p e = 0``
-(Eq. 22). The pan error is wrapped: the arm turns the shortest way.
+(Eq. 22). The pan error is wrapped: the arm turns the shortest way. See
+``docs/derivations.md``.
 """
 
 from __future__ import annotations

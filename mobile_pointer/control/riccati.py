@@ -7,6 +7,8 @@
   differential equation on [0, t_f] with no terminal weight, which the paper
   mentions and rejects. They do not depend on the initial conditions (the
   paper says they do).
+
+The equations and the closed-loop poles: ``docs/derivations.md``.
 """
 
 from __future__ import annotations

@@ -1,28 +1,9 @@
 """Denavit-Hartenberg kinematics of the 5-DoF chain (Table 1, Eqs. 1-3).
 
-Table 1 of the paper, with the two changes this robot needs:
-
-=====  ======  =======  ===========  ==========
-frame  a_i     alpha_i  d_i          theta_i
-=====  ======  =======  ===========  ==========
-1      0       pi/2     x            pi/2
-2      0       pi/2     y            pi/2
-3      0       0        h (pivot)    heading
-4      0       pi/2     0            pan
-5      l       0        0            tilt
-=====  ======  =======  ===========  ==========
-
-* Table 1 prints d_3 = 0, which puts the pivot on the ground; the pivot sits
-  h = ``pivot_height`` above the platform reference point.
-* D-H frame 0 is not the world frame: its z axis must be the first joint's
-  axis (world x). :data:`WORLD_FROM_DH_BASE` maps it: x_0 = world y,
-  y_0 = world z, z_0 = world x. After rows 1 and 2, frame 2 is parallel to
-  the world frame at (x, y, 0).
-
-Frame 5 sits at the arm tip, with x_5 along the arm, z_5 along the tilt axis
-(pointing to the arm's right) and y_5 = z_5 x x_5. The URDF frame ``arm_tip``
-has the same origin and x axis, with z up when the arm is level:
-:data:`TIP_FROM_DH_TOOL` rotates one into the other.
+Table 1 with two changes this robot needs: d_3 = h, the pivot height, and a
+D-H base frame 0 whose z axis is world x (:data:`WORLD_FROM_DH_BASE`);
+:data:`TIP_FROM_DH_TOOL` relates D-H frame 5 to the URDF's ``arm_tip``.
+Only checks the paper. The table and the frames: ``docs/derivations.md``.
 """
 
 from __future__ import annotations

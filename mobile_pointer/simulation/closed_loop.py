@@ -3,7 +3,7 @@
 Platform state, pointing IK (Eq. 6, corrected), computed torque (Eqs. 18,
 20, on the controller's model) and the plant (ABA on its own model), in that
 order. This is the integrator's hot path: preallocated arrays, no look-ups,
-no checks (the scenario was checked once).
+no checks (the scenario was checked once). See ``docs/derivations.md``.
 """
 
 from __future__ import annotations
