@@ -185,8 +185,14 @@ def main() -> int:
     print("Checks:")
     check("h_M holds no arm acceleration", not bias.free_symbols & set(ACCS[1:]))
     closed_m, closed_h = closed_forms()
-    check("M_M == closed form of dynamics.py", all(map(is_zero, mass - closed_m)))
-    check("h_M == closed form of dynamics.py", all(map(is_zero, bias - closed_h)))
+    check(
+        "M_M == closed form of docs/derivations.md (D11-D13)",
+        all(map(is_zero, mass - closed_m)),
+    )
+    check(
+        "h_M == closed form of docs/derivations.md (D11-D13)",
+        all(map(is_zero, bias - closed_h)),
+    )
     roll = {x.diff(t): s.diff(t) * sp.cos(Q[0]), y.diff(t): s.diff(t) * sp.sin(Q[0])}
     early = arm_equations(lag.subs(roll))
     same = all(is_zero(a - b) for a, b in zip(early, eqs, strict=True))

@@ -121,7 +121,7 @@ def _momenta(robot, q, v):
 
 
 def test_lagrange_in_path_coordinates_misses_the_lateral_momentum(robot, default_path):
-    """Eq. 13 written for s and heading: off by P_lat terms (module docstring)."""
+    """Eq. 13 written for s and heading: off by P_lat terms (docs/derivations.md)."""
     h = 1e-5
     worst_naive = 0.0
     for t in np.linspace(3.5, 8.5, 21):  # turning while the arm swings
