@@ -10,7 +10,7 @@ constraint xdot = sdot cos(theta1), ydot = sdot sin(theta1) imposed, with its
 derivative. The platform's energy cannot enter the arm equations (it does
 not depend on theta2, theta3); it is kept only to compare K with Eq. 10.
 
-Checks M_M, h_M against the closed forms in the ``dynamics`` docstring
+Checks M_M, h_M against the closed forms of docs/derivations.md (D11-D13)
 (symbolically), against ``hand_derived_terms`` at random states (to 1e-12)
 and against imposing the constraint before differentiating (the paper's
 route); lists the printed Eqs. 10, 16-17 (``paper_equations``) monomial by
@@ -101,7 +101,7 @@ def arm_equations(lag: sp.Expr) -> list[sp.Expr]:
 
 
 def closed_forms() -> tuple[sp.Matrix, sp.Matrix]:
-    """M_M and h_M as stated in the mobile_pointer.dynamics docstring."""
+    """M_M and h_M as stated in docs/derivations.md (D11-D13)."""
     a = I2 + M2 * C**2
     b = a - I2A
     m11 = I1 + I2A + b * C3**2
