@@ -13,6 +13,7 @@ import math
 import numpy as np
 
 import mobile_pointer as mp
+from mobile_pointer.motion import WheelDrive
 
 TARGET_IN_WORLD = (100.0, 100.0, 10.0)  # [m], Table 2
 
@@ -25,7 +26,7 @@ def main() -> None:
         print(f"  {name:24s} {value:10.5g} {params.unit(name)}")
 
     path = mp.PlatformTrajectory(
-        mp.default_wheel_speed_profile(), params.wheel_radius, params.track
+        WheelDrive(mp.default_wheel_speed_profile(), params.wheel_radius, params.track)
     )
     print(f"\nDesired arm angles for the target {TARGET_IN_WORLD} m:")
     print("   t [s]    x [m]    y [m]  heading    pan_des   tilt_des  [rad]")

@@ -5,6 +5,7 @@ from __future__ import annotations
 import pytest
 
 import mobile_pointer as mp
+from mobile_pointer.motion import WheelDrive
 
 
 @pytest.fixture(scope="session")
@@ -20,5 +21,5 @@ def params(robot: mp.Robot) -> mp.RobotParameters:
 @pytest.fixture(scope="session")
 def default_path(params: mp.RobotParameters) -> mp.PlatformTrajectory:
     return mp.PlatformTrajectory(
-        mp.default_wheel_speed_profile(), params.wheel_radius, params.track
+        WheelDrive(mp.default_wheel_speed_profile(), params.wheel_radius, params.track)
     )

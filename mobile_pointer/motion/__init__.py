@@ -4,6 +4,7 @@ Someone else drives the platform; this layer says where it is, how fast it
 goes and how it accelerates, at any time (Section 3 of the paper).
 """
 
+from .drives import Drive, PathPoint, WheelDrive
 from .path_state import (
     NONHOLONOMIC_TOLERANCE,
     PathState,
@@ -33,14 +34,17 @@ __all__ = [
     "MAX_TIME",
     "NONHOLONOMIC_TOLERANCE",
     "ConstantVelocityTarget",
+    "Drive",
     "FixedTarget",
     "OrbitTarget",
+    "PathPoint",
     "PathState",
     "PlatformState",
     "PlatformTrajectory",
     "TargetState",
     "TargetTrajectory",
     "WaypointTarget",
+    "WheelDrive",
     "WheelSpeedProfile",
     "WheelState",
     "default_wheel_speed_profile",

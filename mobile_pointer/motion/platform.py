@@ -1,10 +1,8 @@
-"""Prescribed platform motion in path coordinates (s, heading), Section 3.
+"""Prescribed platform motion: a drive's path coordinates, placed in the world.
 
-Differential drive turns wheel speeds into ``speed = R_w (w_r + w_l) / 2``
-and ``yaw_rate = R_w (w_r - w_l) / b``; x and y follow without side slip.
-Heading and s are exact; x, y are integrated once (10-point Gauss between
-nodes 0.02 s apart) and read by quintic Hermite interpolation (~1e-13 m).
-See ``docs/derivations.md``.
+A :class:`~.drives.Drive` gives s and the heading; x and y follow without
+side slip, integrated once (10-point Gauss between nodes 0.02 s apart) and
+read by quintic Hermite interpolation (~1e-13 m). See ``docs/derivations.md``.
 """
 
 from __future__ import annotations
@@ -12,12 +10,13 @@ from __future__ import annotations
 import bisect
 import itertools
 import math
+from collections.abc import Sequence
 from typing import NamedTuple
 
 import numpy as np
 
-from ..errors import InvalidInputError, require_finite, require_positive
-from .wheel_speeds import WheelSpeedProfile
+from ..errors import InvalidInputError, require_finite
+from .drives import Drive
 
 __all__ = ["PlatformState", "PlatformTrajectory", "motion_in_world"]
 
@@ -95,26 +94,19 @@ class PlatformTrajectory:
     """The platform's prescribed motion, at any time t >= 0.
 
     Args:
-        profile: Wheel-speed profile.
-        wheel_radius: R_w [m] (read it from the URDF: ``robot.parameters``).
-        track: b, distance between the wheel centres [m].
+        drive: The source of path coordinates, e.g. ``WheelDrive``.
         initial_pose: ``(x, y, heading)`` at t = 0 [m, m, rad].
 
     Raises:
-        InvalidInputError: For a non-positive radius or track, or a non-finite
-            initial pose.
+        InvalidInputError: For a non-finite initial pose.
     """
 
     def __init__(
         self,
-        profile: WheelSpeedProfile,
-        wheel_radius: float,
-        track: float,
-        initial_pose: tuple[float, float, float] = (0.0, 0.0, 0.0),
+        drive: Drive,
+        initial_pose: Sequence[float] = (0.0, 0.0, 0.0),
     ) -> None:
-        self.profile = profile
-        self.wheel_radius = require_positive("wheel_radius", wheel_radius, "a length")
-        self.track = require_positive("track", track, "a length")
+        self.drive = drive
         self.initial_pose = tuple(
             require_finite(f"initial_pose[{i}]", v) for i, v in enumerate(initial_pose)
         )
@@ -142,18 +134,8 @@ class PlatformTrajectory:
 
     def _path(self, t: float) -> tuple[float, float, float, float, float, float]:
         """``(s, heading, speed, yaw_rate, acceleration, yaw_acceleration)``."""
-        # Unpacked in WheelState order: angles, speeds, accelerations (r, l).
-        ar, al, wr, wl, dwr, dwl = self.profile.evaluate(t)
-        half_r = 0.5 * self.wheel_radius
-        ratio = self.wheel_radius / self.track
-        return (
-            half_r * (ar + al),
-            self.initial_pose[2] + ratio * (ar - al),
-            half_r * (wr + wl),
-            ratio * (wr - wl),
-            half_r * (dwr + dwl),
-            ratio * (dwr - dwl),
-        )
+        s, turned, speed, yaw_rate, acc, yaw_acc = self.drive.path(t)
+        return s, self.initial_pose[2] + turned, speed, yaw_rate, acc, yaw_acc
 
     def _world_derivatives(self, t: float) -> tuple[float, float, float, float]:
         _, heading, speed, yaw_rate, acc, _ = self._path(t)
@@ -161,7 +143,7 @@ class PlatformTrajectory:
 
     def _build_position_nodes(self) -> None:
         """Integrate x, y to nodes up to the last knot (10-point Gauss)."""
-        knots = self.profile.times
+        knots = self.drive.knot_times
         nodes = [0.0]
         for t0, t1 in itertools.pairwise(knots):
             count = max(1, math.ceil((t1 - t0) / _NODE_SPACING))

@@ -8,7 +8,6 @@ C^2 cubic spline through timed waypoints (which a CSV file also gives).
 
 from __future__ import annotations
 
-import bisect
 import math
 from collections.abc import Sequence
 from pathlib import Path
@@ -18,6 +17,7 @@ import numpy as np
 from scipy.interpolate import CubicSpline
 
 from ..errors import InvalidInputError, require_finite
+from .piecewise import PiecewiseCubic
 from .tables import read_table
 
 __all__ = [
@@ -161,7 +161,7 @@ class WaypointTarget:
 
     The spline (scipy's ``CubicSpline``, ``bc_type="clamped"``) starts and
     ends at rest; before the first time and after the last the target stays
-    at its end points. Evaluation reads the spline's coefficients directly.
+    at its end points.
 
     Args:
         times: Waypoint times [s], strictly increasing, at least 2.
@@ -191,33 +191,18 @@ class WaypointTarget:
                 )
         xyz = np.array([_point(f"points[{i}]", p) for i, p in enumerate(points)])
         spline = CubicSpline(self.times, xyz, axis=0, bc_type="clamped")
-        # c[k, i, j]: coefficient of (t - t_i)^(3 - k) on segment i, axis j.
-        self._coefficients = [
-            [tuple(spline.c[k, i, :].tolist()) for k in range(4)]
-            for i in range(len(self.times) - 1)
-        ]
+        self._spline = PiecewiseCubic(spline)
         self._first = TargetState(*xyz[0].tolist())
         self._last = TargetState(*xyz[-1].tolist())
 
     def at(self, t: float) -> TargetState:
         """The spline's value and first two derivatives at t [s]."""
-        times = self.times
-        if t <= times[0]:
+        if t <= self.times[0]:
             return self._first
-        if t >= times[-1]:
+        if t >= self.times[-1]:
             return self._last
-        i = bisect.bisect_right(times, t) - 1
-        h = t - times[i]
-        (a3, a2, a1, a0) = self._coefficients[i]
-        out = []
-        for j in range(3):
-            c3, c2, c1, c0 = a3[j], a2[j], a1[j], a0[j]
-            out.append(((c3 * h + c2) * h + c1) * h + c0)
-        for j in range(3):
-            out.append((3.0 * a3[j] * h + 2.0 * a2[j]) * h + a1[j])
-        for j in range(3):
-            out.append(6.0 * a3[j] * h + 2.0 * a2[j])
-        return _make(out)
+        position, velocity, acceleration = self._spline.evaluate(t)
+        return _make(position + velocity + acceleration)
 
 
 def target_from_csv(path: str | Path) -> WaypointTarget:

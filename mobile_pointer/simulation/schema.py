@@ -18,6 +18,7 @@ from ..dynamics import DYNAMICS_METHODS
 from ..motion import (
     MAX_TIME,
     PlatformTrajectory,
+    WheelDrive,
     WheelSpeedProfile,
     default_wheel_speed_profile,
 )
@@ -199,12 +200,10 @@ class Scenario:
 
     def platform_trajectory(self, params: RobotParameters) -> PlatformTrajectory:
         """The platform's motion on a robot with these wheels (R_w, b)."""
-        return PlatformTrajectory(
-            self.platform.wheel_speed_profile(),
-            params.wheel_radius,
-            params.track,
-            tuple(self.platform.initial_pose),  # type: ignore[arg-type]
+        drive = WheelDrive(
+            self.platform.wheel_speed_profile(), params.wheel_radius, params.track
         )
+        return PlatformTrajectory(drive, self.platform.initial_pose)
 
     def joint_gains(self, joint: str) -> JointGainsConfig:
         """``gains.pan`` or ``gains.tilt``."""

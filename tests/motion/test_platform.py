@@ -9,7 +9,7 @@ import pytest
 from scipy.integrate import solve_ivp
 
 import mobile_pointer as mp
-from mobile_pointer.motion import WheelSpeedProfile
+from mobile_pointer.motion import WheelDrive, WheelSpeedProfile
 
 
 def _wheel_ode(profile, params, initial_pose):
@@ -30,7 +30,7 @@ def _wheel_ode(profile, params, initial_pose):
 def test_positions_match_an_independent_integration(params, initial_pose):
     profile = mp.default_wheel_speed_profile()
     path = mp.PlatformTrajectory(
-        profile, params.wheel_radius, params.track, initial_pose
+        WheelDrive(profile, params.wheel_radius, params.track), initial_pose
     )
     rhs, y0 = _wheel_ode(profile, params, initial_pose)
     times = np.linspace(0.0, 15.0, 301)
@@ -122,7 +122,9 @@ def test_straight_and_arc_after_the_last_knot(params):
     """Constant wheel speeds: exact line and circle."""
     for right, left in ((10.0, 10.0), (12.0, 8.0), (10.0 + 1e-9, 10.0)):
         profile = WheelSpeedProfile([0.0, 1.0], [right, right], [left, left])
-        path = mp.PlatformTrajectory(profile, params.wheel_radius, params.track)
+        path = mp.PlatformTrajectory(
+            WheelDrive(profile, params.wheel_radius, params.track)
+        )
         speed = 0.5 * params.wheel_radius * (right + left)
         yaw_rate = params.wheel_radius * (right - left) / params.track
         for t in (0.5, 1.0, 3.0, 20.0):
@@ -164,6 +166,6 @@ def test_bad_times_and_geometry_are_named(default_path, params):
             default_path.state(bad)
     profile = mp.default_wheel_speed_profile()
     with pytest.raises(mp.InvalidInputError, match="track = 0.0"):
-        mp.PlatformTrajectory(profile, params.wheel_radius, 0.0)
+        WheelDrive(profile, params.wheel_radius, 0.0)
     with pytest.raises(mp.InvalidInputError, match=r"initial_pose\[2\]"):
-        mp.PlatformTrajectory(profile, 0.1, 0.3, (0.0, 0.0, math.nan))
+        mp.PlatformTrajectory(WheelDrive(profile, 0.1, 0.3), (0.0, 0.0, math.nan))

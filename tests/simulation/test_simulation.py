@@ -9,6 +9,7 @@ import pytest
 from support.arm import arm_matrices
 
 import mobile_pointer as mp
+from mobile_pointer.motion import WheelDrive
 from mobile_pointer.simulation import PointingSimulation, design_gains, resolve_scenario
 
 
@@ -90,9 +91,11 @@ def test_logged_torques_satisfy_the_equations_of_motion(robot, paper):
             cs, sn = math.cos(heading), math.sin(heading)
             speed, yaw_rate = c["speed"][k], c["yaw_rate"][k]
             state = mp.PlatformTrajectory(
-                mp.default_wheel_speed_profile(),
-                robot.parameters.wheel_radius,
-                robot.parameters.track,
+                WheelDrive(
+                    mp.default_wheel_speed_profile(),
+                    robot.parameters.wheel_radius,
+                    robot.parameters.track,
+                )
             ).state(c["t"][k])
             q = np.array([c["x"][k], c["y"][k], heading, c["pan"][k], c["tilt"][k]])
             v = np.array(
