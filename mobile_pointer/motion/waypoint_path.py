@@ -1,0 +1,216 @@
+"""A platform route through (x, y) waypoints, with a speed profile.
+
+The path is a parametric C^2 cubic spline through every waypoint (scipy's
+``CubicSpline`` on the chord length, natural ends), so its curvature is
+continuous; the heading is the path's tangent, so the platform never slides
+sideways. The speed starts and ends at rest and follows smoothstep ramps
+(speed C^2) to one cruise speed, the largest that respects the top speed,
+the acceleration limit and, at the sharpest bend, the lateral acceleration
+limit. See ``docs/derivations.md``.
+"""
+
+from __future__ import annotations
+
+import bisect
+import math
+from collections.abc import Sequence
+
+import numpy as np
+from scipy.interpolate import CubicHermiteSpline, CubicSpline
+
+from ..errors import InvalidInputError, require_positive
+from .drives import PathPoint
+from .piecewise import PiecewiseCubic
+
+__all__ = ["SpeedLimits", "WaypointDrive"]
+
+_SAMPLES_PER_SEGMENT = 64  # arc-length table resolution
+_GAUSS = np.polynomial.legendre.leggauss(8)
+
+
+class SpeedLimits:
+    """Limits the speed profile respects.
+
+    Args:
+        top_speed: Largest speed [m/s].
+        acceleration: Largest acceleration along the path [m/s^2].
+        lateral_acceleration: Largest centripetal acceleration [m/s^2].
+    """
+
+    def __init__(
+        self,
+        top_speed: float = 1.0,
+        acceleration: float = 0.5,
+        lateral_acceleration: float = 0.5,
+    ) -> None:
+        self.top_speed = require_positive("top_speed", top_speed, "a speed")
+        self.acceleration = require_positive("acceleration", acceleration, "a value")
+        self.lateral_acceleration = require_positive(
+            "lateral_acceleration", lateral_acceleration, "a value"
+        )
+
+
+def _smoothstep(u: float) -> tuple[float, float, float]:
+    """S(u), its integral from 0 and dS/du: 6u^5 - 15u^4 + 10u^3."""
+    u2 = u * u
+    u3 = u2 * u
+    return (
+        u3 * (10.0 + u * (-15.0 + 6.0 * u)),
+        u3 * u * (2.5 + u * (-3.0 + u)),
+        30.0 * u2 * (1.0 - u) ** 2,
+    )
+
+
+class WaypointDrive:
+    """Drive through waypoints at a limited speed, from rest to rest.
+
+    Args:
+        waypoints: ``(x, y)`` points [m], at least 2, consecutive ones apart.
+        limits: Speed, acceleration and lateral acceleration limits.
+
+    Attributes:
+        start_pose: ``(x, y, heading)`` at t = 0 (the first waypoint, the
+            path's tangent there).
+        cruise_speed: The speed between the ramps [m/s].
+        ramp_time: Duration of each smoothstep ramp [s].
+        length: Path length [m].
+        end_time: When the platform stops at the last waypoint [s].
+        waypoint_distances: Path length at each waypoint [m].
+    """
+
+    def __init__(
+        self, waypoints: Sequence[Sequence[float]], limits: SpeedLimits | None = None
+    ) -> None:
+        limits = limits or SpeedLimits()
+        points = np.asarray(waypoints, dtype=float)
+        if points.ndim != 2 or points.shape[1] != 2 or len(points) < 2:
+            raise InvalidInputError(
+                "waypoints", waypoints, "at least 2 points (x, y) in m"
+            )
+        if not np.all(np.isfinite(points)):
+            raise InvalidInputError("waypoints", waypoints, "finite coordinates")
+        chords = np.hypot(*np.diff(points, axis=0).T)
+        if np.any(chords < 1e-3):
+            k = int(np.argmax(chords < 1e-3)) + 1
+            raise InvalidInputError(
+                f"waypoints[{k}]",
+                points[k].tolist(),
+                "a point 1 mm or more from the one before",
+            )
+        knots_u = np.concatenate([[0.0], np.cumsum(chords)])
+        self._curve = PiecewiseCubic(
+            CubicSpline(knots_u, points, axis=0, bc_type="natural")
+        )
+        # Arc length s(u) by Gauss quadrature on a fine grid; u(s) by cubic
+        # Hermite with du/ds = 1 / |r'(u)| (exact at the nodes).
+        grid = np.concatenate(
+            [
+                np.linspace(a, b, _SAMPLES_PER_SEGMENT, endpoint=False)
+                for a, b in zip(knots_u[:-1], knots_u[1:], strict=True)
+            ]
+            + [[knots_u[-1]]]
+        )
+        speed_u = np.array([self._tangent_norm(u) for u in grid])
+        lengths = [0.0]
+        for a, b in zip(grid[:-1], grid[1:], strict=True):
+            half = 0.5 * (b - a)
+            nodes = a + half * (1.0 + _GAUSS[0])
+            lengths.append(
+                lengths[-1]
+                + half
+                * sum(
+                    w * self._tangent_norm(u)
+                    for u, w in zip(nodes, _GAUSS[1], strict=True)
+                )
+            )
+        s_grid = np.array(lengths)
+        self._u_of_s = PiecewiseCubic(CubicHermiteSpline(s_grid, grid, 1.0 / speed_u))
+        self.length = float(s_grid[-1])
+        self.waypoint_distances = [
+            float(s_grid[k * _SAMPLES_PER_SEGMENT]) for k in range(len(points))
+        ]
+        curvature = max(abs(self._curvature(u)[0]) for u in grid)
+        cruise = limits.top_speed
+        if curvature > 0.0:
+            cruise = min(cruise, math.sqrt(limits.lateral_acceleration / curvature))
+        # Each ramp takes T = 15 v / (8 a) (peak of S' is 15/8) and covers v T / 2.
+        cruise = min(cruise, math.sqrt(8.0 * limits.acceleration * self.length / 15.0))
+        self.cruise_speed = cruise
+        self.ramp_time = 15.0 * cruise / (8.0 * limits.acceleration)
+        self._cruise_time = (self.length - cruise * self.ramp_time) / cruise
+        self.end_time = 2.0 * self.ramp_time + self._cruise_time
+        x0, y0 = points[0]
+        _, (dx, dy), _ = self._curve.evaluate(0.0)
+        self._heading0 = math.atan2(dy, dx)
+        self.start_pose = (float(x0), float(y0), self._heading0)
+        # Unwrapped tangent angle on the grid, to keep the heading continuous.
+        angles = [math.atan2(*reversed(self._curve.evaluate(u)[1])) for u in grid]
+        self._grid_u = grid.tolist()
+        self._grid_angle = np.unwrap(angles).tolist()
+        times = [self.time_at(s) for s in self.waypoint_distances]
+        self.knot_times = sorted(
+            {0.0, self.ramp_time, self.end_time - self.ramp_time, self.end_time, *times}
+        )
+
+    def _tangent_norm(self, u: float) -> float:
+        _, (dx, dy), _ = self._curve.evaluate(u)
+        return math.hypot(dx, dy)
+
+    def _curvature(self, u: float) -> tuple[float, float]:
+        """Kappa and d(kappa)/ds at u."""
+        _, (dx, dy), (ddx, ddy) = self._curve.evaluate(u)
+        dddx, dddy = self._curve.third(u)
+        g2 = dx * dx + dy * dy
+        g = math.sqrt(g2)
+        cross = dx * ddy - dy * ddx
+        kappa = cross / (g2 * g)
+        dcross = dx * dddy - dy * dddx
+        dkappa_du = (dcross * g2 - 3.0 * cross * (dx * ddx + dy * ddy)) / (g2 * g2 * g)
+        return kappa, dkappa_du / g
+
+    def _profile(self, t: float) -> tuple[float, float, float]:
+        """s, ds/dt, d2s/dt2 of the speed profile at t."""
+        v, ramp = self.cruise_speed, self.ramp_time
+        if t <= 0.0:
+            return 0.0, 0.0, 0.0
+        if t >= self.end_time:
+            return self.length, 0.0, 0.0
+        if t < ramp:
+            step, integral, rate = _smoothstep(t / ramp)
+            return v * ramp * integral, v * step, v * rate / ramp
+        ramp_length = 0.5 * v * ramp
+        if t <= ramp + self._cruise_time:
+            return ramp_length + v * (t - ramp), v, 0.0
+        step, integral, rate = _smoothstep((self.end_time - t) / ramp)
+        return self.length - v * ramp * integral, v * step, -v * rate / ramp
+
+    def time_at(self, s: float) -> float:
+        """When the platform has driven s [m] along the path (bisection)."""
+        low, high = 0.0, self.end_time
+        for _ in range(80):
+            middle = 0.5 * (low + high)
+            if self._profile(middle)[0] < s:
+                low = middle
+            else:
+                high = middle
+        return 0.5 * (low + high)
+
+    def path(self, t: float) -> PathPoint:
+        """Path coordinates; heading change from the first waypoint's tangent."""
+        s, speed, acc = self._profile(t)
+        (u,), _, _ = self._u_of_s.evaluate(s)
+        _, (dx, dy), _ = self._curve.evaluate(u)
+        k = min(max(bisect.bisect_right(self._grid_u, u) - 1, 0), len(self._grid_u) - 1)
+        angle = math.atan2(dy, dx)
+        reference = self._grid_angle[k]
+        angle += math.tau * round((reference - angle) / math.tau)
+        kappa, dkappa_ds = self._curvature(u)
+        yaw_rate = kappa * speed
+        return (
+            s,
+            angle - self._heading0,
+            speed,
+            yaw_rate,
+            acc,
+            dkappa_ds * speed * speed + kappa * acc,
+        )
