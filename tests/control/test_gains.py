@@ -6,8 +6,10 @@ import math
 
 import numpy as np
 import pytest
+from numpy.polynomial import Polynomial
 from scipy.integrate import quad, solve_ivp
 from scipy.linalg import solve_continuous_are
+from scipy.optimize import brentq, minimize_scalar
 
 from mobile_pointer.control import (
     FiniteHorizonGains,
@@ -41,6 +43,65 @@ def _significant_digits(value, reference):
     return -math.log10(abs(value - reference) / abs(reference))
 
 
+def _pd_cost(weights, kp, kv, e0=math.pi, de0=0.0):
+    """J of Eq. 23 for any PD pair: e'' = -K_v e' - K_p e integrated with
+    the cost as a third state (no assumption on the damping)."""
+
+    def rhs(_, x):
+        u = -kp * x[0] - kv * x[1]
+        return [
+            x[1],
+            u,
+            weights.q_position * x[0] ** 2
+            + weights.q_rate * x[1] ** 2
+            + weights.r_input * u * u,
+        ]
+
+    solution = solve_ivp(
+        rhs, (0.0, HORIZON), [e0, de0, 0.0], method="DOP853", rtol=1e-13, atol=1e-12
+    )
+    assert solution.success
+    return solution.y[2, -1]
+
+
+def _own_optimal_kv(weights, e0, de0):
+    """K_v = 2 lam minimising J on the critically damped family, written here
+    independently of the package: e = (e0 + (de0 + lam e0) t) exp(-lam t)
+    (Eq. 26), u = -2 lam e' - lam^2 e, the integrand (A + B t + C t^2)
+    exp(-2 lam t) with A, B, C polynomials in lam, the moments
+    int_0^T t^n exp(-2 lam t) dt = n!/(2 lam)^(n+1) (1 - exp(-x) sum_k<=n x^k/k!),
+    x = 2 lam T, and dJ/dlam = 0 solved by bisection."""
+    lam = Polynomial([0.0, 1.0])
+    p0, p1 = Polynomial([e0]), de0 + lam * e0  # e
+    d0, d1 = p1 - lam * p0, -lam * p1  # e'
+    u0, u1 = -2 * lam * d0 - lam**2 * p0, -2 * lam * d1 - lam**2 * p1  # e''
+    q1, q2, r = weights.q_position, weights.q_rate, weights.r_input
+    a = q1 * p0**2 + q2 * d0**2 + r * u0**2
+    b = 2 * (q1 * p0 * p1 + q2 * d0 * d1 + r * u0 * u1)
+    c = q1 * p1**2 + q2 * d1**2 + r * u1**2
+
+    def moments(x_lam):
+        x = 2 * x_lam * HORIZON
+        return [
+            math.factorial(n)
+            / (2 * x_lam) ** (n + 1)
+            * (1 - math.exp(-x) * sum(x**k / math.factorial(k) for k in range(n + 1)))
+            for n in range(4)
+        ]
+
+    def dj(x_lam):
+        i = moments(x_lam)
+        return (
+            a.deriv()(x_lam) * i[0]
+            + b.deriv()(x_lam) * i[1]
+            + c.deriv()(x_lam) * i[2]
+            - 2 * (a(x_lam) * i[1] + b(x_lam) * i[2] + c(x_lam) * i[3])
+        )
+
+    root = brentq(dj, 3.0, 15.0, xtol=1e-300, rtol=4 * np.finfo(float).eps)
+    return 2 * root
+
+
 @pytest.mark.parametrize("joint", ["pan", "tilt"])
 def test_optimal_gains_reproduce_table_3(joint):
     """>= 8 significant digits, e_0 = pi ("pointing in opposition"), at rest."""
@@ -48,7 +109,6 @@ def test_optimal_gains_reproduce_table_3(joint):
     kp, kv = TABLE_3_OPTIMAL[joint]
     assert _significant_digits(gains.kp, kp) >= 8.5
     assert _significant_digits(gains.kv, kv) >= 8.5
-    assert gains.kv**2 == pytest.approx(4 * gains.kp, rel=1e-15)  # Eq. 25
 
 
 @pytest.mark.parametrize("joint", ["pan", "tilt"])
@@ -155,9 +215,49 @@ def test_optimal_gains_do_not_depend_on_the_initial_error_at_rest():
         assert critically_damped_gains(w, HORIZON, e0).kv == pytest.approx(
             reference.kv, rel=1e-13
         )
-    # With an initial error rate they do (the paper's "sensitivity analysis").
+    # With an initial error rate they do (the paper's "sensitivity analysis"):
+    # K_v grows by 0.15254479841756..., from the test's own closed form.
     moving = critically_damped_gains(w, HORIZON, math.pi, de0=0.1 * math.pi)
-    assert moving.kv - reference.kv == pytest.approx(0.15, rel=0.05)
+    expected = _own_optimal_kv(w, math.pi, 0.1 * math.pi) - _own_optimal_kv(
+        w, math.pi, 0.0
+    )
+    assert expected == pytest.approx(0.1525447984, abs=1e-10)
+    assert moving.kv - reference.kv == pytest.approx(expected, abs=1e-12)
+    assert reference.kv == pytest.approx(_own_optimal_kv(w, math.pi, 0.0), rel=1e-14)
+
+
+@pytest.mark.parametrize("joint", ["pan", "tilt"])
+def test_optimal_gains_are_critically_damped_by_their_cost(joint):
+    """Eq. 25 seen through J: the cost of the returned pair, integrated as a
+    general PD loop, is the critically damped closed form (a pair with K_p
+    off by 1e-8 would move it by 1e-9, 1000 times the tolerance), and the
+    best lam on the family, found by a minimiser on that general cost, is
+    the returned one."""
+    w = _weights(joint)
+    gains = critically_damped_gains(w, HORIZON, math.pi)
+    lam = gains.kv / 2
+    cost = _pd_cost(w, gains.kp, gains.kv)
+    assert cost == pytest.approx(
+        critically_damped_cost(lam, w, HORIZON, math.pi), rel=1e-12
+    )
+    off_family = _pd_cost(w, gains.kp * (1 + 1e-8), gains.kv)
+    assert abs(off_family / cost - 1) > 1e-10
+    best = minimize_scalar(
+        lambda x: _pd_cost(w, x * x, 2 * x),
+        bracket=(0.7 * lam, lam, 1.3 * lam),
+        tol=1e-10,
+    )
+    assert best.x == pytest.approx(lam, rel=1e-7)
+
+
+def test_critical_damping_is_a_restriction_not_the_pd_optimum():
+    """Over all PD pairs J is not smallest on the critically damped family:
+    keeping K_v and lowering K_p by 10 % (an overdamped pair) costs 0.5 %
+    less. Eq. 25 is the paper's design choice, not a property of Eq. 23."""
+    w = _weights("pan")
+    gains = critically_damped_gains(w, HORIZON, math.pi)
+    cost = _pd_cost(w, gains.kp, gains.kv)
+    assert _pd_cost(w, 0.9 * gains.kp, gains.kv) < (1 - 0.004) * cost
 
 
 def test_finite_horizon_gains_solve_the_riccati_differential_equation():
