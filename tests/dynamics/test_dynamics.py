@@ -17,7 +17,9 @@ from mobile_pointer.robot import to_pinocchio
 
 
 def test_pinocchio_and_hand_derived_agree(robot):
-    """1500 seeded states, fast platforms included, to 1e-10 relative."""
+    """1500 seeded states, fast platforms included. Measured worst: 4.4e-16
+    (M, relative to its largest entry) and 2.8e-14 (h, relative to 1 + its
+    largest entry); tested with a 10x margin."""
     rng = np.random.default_rng(2024)
     worst_m = worst_h = 0.0
     for q, v, a in random_states(rng, 1500):
@@ -25,16 +27,27 @@ def test_pinocchio_and_hand_derived_agree(robot):
         m_hand, h_hand = arm_matrices(robot, q, v, a, method="analytic")
         worst_m = max(worst_m, np.abs(m_pin - m_hand).max() / np.abs(m_pin).max())
         worst_h = max(worst_h, np.abs(h_pin - h_hand).max() / (1 + np.abs(h_pin).max()))
-    assert worst_m < 1e-10
-    assert worst_h < 1e-10
+    assert worst_m < 5e-15
+    assert worst_h < 3e-13
 
 
-def test_mass_matrix_is_symmetric_positive_definite(robot):
+def test_crba_mass_matrix_is_symmetric_positive_definite(robot):
+    """On Pinocchio's raw CRBA output (all five joints), both triangles: the
+    lower one is really filled (platform-arm couplings are not zero), equal
+    to the upper one, and the matrix is positive definite. The arm block
+    read by the package is the lower triangle's too."""
+    import pinocchio as pin
+
+    data = robot.model.createData()
     rng = np.random.default_rng(7)
     for q, v, a in random_states(rng, 300):
+        mass = pin.crba(robot.model, data, to_pinocchio(q)).copy()
+        lower, upper = np.tril(mass, -1), np.triu(mass, 1)
+        assert np.abs(lower).max() > 0.05
+        np.testing.assert_allclose(lower, upper.T, rtol=0, atol=1e-15)
+        assert np.all(np.linalg.eigvalsh(mass) > 0.0)
         m, _ = arm_matrices(robot, q, v, a)
-        np.testing.assert_allclose(m, m.T, rtol=0, atol=1e-15)
-        assert np.all(np.linalg.eigvalsh(m) > 0.0)
+        np.testing.assert_array_equal(m, mass[3:, 3:].T)
 
 
 def test_no_pan_tilt_inertial_coupling_as_eq_15_says(robot, params):
@@ -126,8 +139,13 @@ def test_side_slip_is_refused_by_the_hand_model(robot):
         mp.NonholonomicConstraintError, match="speed \\* yaw_rate = 0.5"
     ):
         arm_matrices(robot, q, turning, wrong_acc, method="analytic")
-    # Pinocchio needs no constraint: it accepts the sliding state.
-    arm_matrices(robot, q, sliding, np.zeros(3))
+    # Pinocchio needs no constraint. Sliding at a constant velocity without
+    # turning is an inertial frame: the arm's M and h are those at rest.
+    m_slide, h_slide = arm_matrices(robot, q, sliding, np.zeros(3))
+    m_rest, h_rest = arm_matrices(robot, q, np.zeros(5), np.zeros(3))
+    np.testing.assert_allclose(m_slide, m_rest, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(h_slide, h_rest, rtol=0, atol=1e-14)
+    assert abs(h_rest[1]) > 1.0  # gravity on the tilt: a real bias to compare
 
 
 def test_path_state_conversion_round_trip():
@@ -139,7 +157,22 @@ def test_path_state_conversion_round_trip():
     state = path_state_from_world(q, v, a)
     assert state.speed == pytest.approx(speed, abs=1e-15)
     assert state.acceleration == pytest.approx(acc, abs=1e-15)
-    assert state.yaw_acceleration == 0.7
+    # The fields copied across must land in the right places.
+    assert (state.heading, state.yaw_rate, state.yaw_acceleration) == (
+        heading,
+        yaw_rate,
+        0.7,
+    )
+    assert (state.pan, state.tilt, state.pan_rate, state.tilt_rate) == (
+        0.1,
+        0.2,
+        0.3,
+        0.4,
+    )
+    # Reversing: a negative speed is a platform backing up, not a heading flip.
+    backwards = path_state_from_world(q, -v, a)
+    assert backwards.speed == pytest.approx(-speed, abs=1e-15)
+    assert backwards.heading == heading
 
 
 @pytest.mark.parametrize(

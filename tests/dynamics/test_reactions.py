@@ -121,7 +121,10 @@ def _momenta(robot, q, v):
 
 
 def test_lagrange_in_path_coordinates_misses_the_lateral_momentum(robot, default_path):
-    """Eq. 13 written for s and heading: off by P_lat terms (module docstring)."""
+    """Eq. 13 written for s and heading: off by P_lat terms (module docstring).
+
+    The corrected equations hold to the central difference's error, measured
+    at 3.3e-9 (h = 1e-5 s); tested at 10 times that."""
     h = 1e-5
     worst_naive = 0.0
     for t in np.linspace(3.5, 8.5, 21):  # turning while the arm swings
@@ -143,8 +146,8 @@ def test_lagrange_in_path_coordinates_misses_the_lateral_momentum(robot, default
         naive_traction, naive_yaw = (fwd1 - fwd0) / (2 * h), (yaw1 - yaw0) / (2 * h)
         corrected_traction = naive_traction - p.yaw_rate * lateral_momentum
         corrected_yaw = naive_yaw + p.speed * lateral_momentum
-        assert reactions.traction_force == pytest.approx(corrected_traction, abs=1e-5)
-        assert reactions.yaw_torque == pytest.approx(corrected_yaw, abs=1e-5)
+        assert reactions.traction_force == pytest.approx(corrected_traction, abs=3e-8)
+        assert reactions.yaw_torque == pytest.approx(corrected_yaw, abs=3e-8)
         worst_naive = max(
             worst_naive,
             abs(reactions.traction_force - naive_traction),
