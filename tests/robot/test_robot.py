@@ -101,7 +101,11 @@ def test_arm_joint_limits(robot):
     assert tilt.lower == pytest.approx(-0.5) and tilt.upper == pytest.approx(
         math.pi / 2
     )
-    assert pan.effort > 0 and tilt.effort > 0 and pan.velocity > 0
+    joints = {j.get("name"): j.find("limit") for j in _xml().iter("joint")}
+    for name, limit in (("pan", pan), ("tilt", tilt)):
+        assert limit.effort == float(joints[name].get("effort"))
+        assert limit.velocity == float(joints[name].get("velocity"))
+    assert (pan.effort, pan.velocity, tilt.effort, tilt.velocity) == (30, 10, 30, 10)
 
 
 def test_every_body_inertia_is_physical(robot):
@@ -209,7 +213,21 @@ def test_asymmetric_arm_loads_but_refuses_the_hand_model(tmp_path):
 
 
 def test_default_robot_satisfies_the_hand_model(robot):
-    robot.require_hand_model()
+    """The raw URDF has the layout Eqs. 15-17 assume (arm inertia symmetric
+    about its axis, no products of inertia, centre of mass on the axis), the
+    check accepts it, and the hand model built on it is Pinocchio's."""
+    inertial = _link(_xml(), "arm").find("inertial")
+    inertia = {k: float(v) for k, v in inertial.find("inertia").attrib.items()}
+    assert inertia["iyy"] == inertia["izz"] > inertia["ixx"] > 0.0
+    assert inertia["ixy"] == inertia["ixz"] == inertia["iyz"] == 0.0
+    com = [float(v) for v in inertial.find("origin").get("xyz").split()]
+    assert com[0] > 0.0 and com[1:] == [0.0, 0.0]
+    assert robot.require_hand_model() is None
+    q, v, a = np.array([0, 0, 0.3, 0.4, 0.5]), np.array([0, 0, 0, 1, 2.0]), np.zeros(3)
+    m_pin, h_pin = arm_matrices(robot, q, v, a)
+    m_hand, h_hand = arm_matrices(robot, q, v, a, method="analytic")
+    np.testing.assert_allclose(m_hand, m_pin, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(h_hand, h_pin, rtol=0, atol=1e-14)
 
 
 @pytest.mark.parametrize(
@@ -249,6 +267,11 @@ def test_arm_without_axial_inertia_is_accepted(tmp_path):
     m_hand, h_hand = arm_matrices(robot, q, v, a, method="analytic")
     np.testing.assert_allclose(m_pin, m_hand, atol=1e-14)
     np.testing.assert_allclose(h_pin, h_hand, atol=1e-12)
+    # The edit took effect: m11 lost the axial inertia times sin^2(tilt).
+    m_default, _ = arm_matrices(mp.load_robot(), q, v, a)
+    assert m_default[0, 0] - m_pin[0, 0] == pytest.approx(
+        0.00125 * math.sin(0.5) ** 2, rel=1e-12
+    )
 
 
 @pytest.mark.parametrize(
