@@ -160,10 +160,30 @@ def test_finite_horizon_gains_go_to_zero_at_tf(tight):
     assert np.max(np.abs(run.columns["pan_error"][after])) > 0.005
 
 
-def test_runs_record_their_cost(paper):
-    for run in paper.values():
-        assert run.rhs_evaluations > 100
-        assert run.wall_time_s > 0
+def test_runs_record_their_cost(robot, monkeypatch):
+    """rhs_evaluations is the number of calls the right-hand side really saw
+    (counted by wrapping it), and wall_time_s lies within the time the whole
+    run took."""
+    import time
+
+    from mobile_pointer.simulation.closed_loop import ClosedLoop
+
+    calls = []
+    original = ClosedLoop.rhs
+
+    def counted(self, t, state):
+        calls.append(t)
+        return original(self, t, state)
+
+    monkeypatch.setattr(ClosedLoop, "rhs", counted)
+    scenario = resolve_scenario({"simulation": {"duration": 2.0, "gains": "optimal"}})
+    simulation = PointingSimulation(robot, scenario)
+    start = time.perf_counter()
+    run = simulation.run("optimal")
+    elapsed = time.perf_counter() - start
+    assert run.rhs_evaluations == len(calls) > 100
+    assert 0.0 < run.wall_time_s <= elapsed
+    assert min(calls) == 0.0 and max(calls) == pytest.approx(2.0, abs=1e-12)
 
 
 def test_target_on_the_pan_axis_is_a_scenario_error(robot):
