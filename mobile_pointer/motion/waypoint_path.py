@@ -12,6 +12,7 @@ limit. See ``docs/derivations.md``.
 from __future__ import annotations
 
 import bisect
+import itertools
 import math
 from collections.abc import Sequence
 
@@ -24,7 +25,7 @@ from .piecewise import PiecewiseCubic
 
 __all__ = ["SpeedLimits", "WaypointDrive"]
 
-_SAMPLES_PER_SEGMENT = 64  # arc-length table resolution
+_SAMPLES_PER_SEGMENT = 256  # arc-length table: u(s) slopes good to ~1e-10
 _GAUSS = np.polynomial.legendre.leggauss(8)
 
 
@@ -106,13 +107,13 @@ class WaypointDrive:
         grid = np.concatenate(
             [
                 np.linspace(a, b, _SAMPLES_PER_SEGMENT, endpoint=False)
-                for a, b in zip(knots_u[:-1], knots_u[1:], strict=True)
+                for a, b in itertools.pairwise(knots_u)
             ]
             + [[knots_u[-1]]]
         )
         speed_u = np.array([self._tangent_norm(u) for u in grid])
         lengths = [0.0]
-        for a, b in zip(grid[:-1], grid[1:], strict=True):
+        for a, b in itertools.pairwise(grid):
             half = 0.5 * (b - a)
             nodes = a + half * (1.0 + _GAUSS[0])
             lengths.append(
