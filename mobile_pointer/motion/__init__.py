@@ -13,6 +13,7 @@ from .path_state import (
     world_state_from_path,
 )
 from .platform import PlatformState, PlatformTrajectory, motion_in_world
+from .recorded_route import MAX_SIDE_SLIP, RecordedDrive
 from .tables import read_table
 from .targets import (
     ConstantVelocityTarget,
@@ -23,6 +24,7 @@ from .targets import (
     WaypointTarget,
     target_from_csv,
 )
+from .waypoint_path import SpeedLimits, WaypointDrive
 from .wheel_speeds import (
     MAX_TIME,
     WheelSpeedProfile,
@@ -31,6 +33,7 @@ from .wheel_speeds import (
 )
 
 __all__ = [
+    "MAX_SIDE_SLIP",
     "MAX_TIME",
     "NONHOLONOMIC_TOLERANCE",
     "ConstantVelocityTarget",
@@ -41,8 +44,11 @@ __all__ = [
     "PathState",
     "PlatformState",
     "PlatformTrajectory",
+    "RecordedDrive",
+    "SpeedLimits",
     "TargetState",
     "TargetTrajectory",
+    "WaypointDrive",
     "WaypointTarget",
     "WheelDrive",
     "WheelSpeedProfile",

@@ -1,0 +1,125 @@
+"""A platform route from recorded odometry (t, x, y, heading), smoothed.
+
+Each column is smoothed by scipy's ``make_smoothing_spline`` (a cubic
+smoothing spline, its weight chosen by generalised cross-validation), so the
+trajectory is C^2. The platform then drives along the smoothed heading at
+the smoothed velocity's component along it; the component across it is the
+record's side slip, which is measured, reported and refused above a bound.
+After the last record speed and yaw rate stay constant.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+from scipy.interpolate import CubicHermiteSpline, make_smoothing_spline
+
+from ..errors import InvalidInputError, require_positive
+from .drives import PathPoint
+from .piecewise import PiecewiseCubic
+from .tables import read_table
+
+__all__ = ["MAX_SIDE_SLIP", "RecordedDrive"]
+
+#: Default bound on the record's side slip [m/s]: a wheel that slides more
+#: than this is not following the differential-drive model.
+MAX_SIDE_SLIP = 0.05
+_COLUMNS = ("t", "x", "y", "heading")
+
+
+class RecordedDrive:
+    """Drive along a recorded, smoothed odometry track.
+
+    Args:
+        path: CSV file with the columns ``t, x, y, heading`` [s, m, m, rad],
+            at least 4 rows, times strictly increasing.
+        max_side_slip: Largest side slip accepted [m/s].
+
+    Attributes:
+        start_pose: ``(x, y, heading)`` of the smoothed track at t = 0 (the
+            first record's time is t = 0).
+        side_slip: Largest side slip of the smoothed record [m/s].
+        side_slip_time: When it occurs [s].
+        end_time: Time of the last record [s].
+
+    Raises:
+        InvalidInputError: Naming the file, the row and the column of a bad
+            value, or the side slip above the bound.
+    """
+
+    def __init__(self, path: str | Path, max_side_slip: float = MAX_SIDE_SLIP) -> None:
+        bound = require_positive("max_side_slip", max_side_slip, "a speed")
+        table = read_table(path, _COLUMNS, min_rows=4)
+        t = np.array(table["t"]) - table["t"][0]
+        heading = np.unwrap(table["heading"])
+        self._track = [
+            PiecewiseCubic(make_smoothing_spline(t, np.asarray(v)))
+            for v in (table["x"], table["y"], heading)
+        ]
+        self.end_time = float(t[-1])
+        self.knot_times = [float(v) for v in t]
+        # Side slip and path length on a grid four times finer than the record.
+        grid = np.linspace(0.0, self.end_time, 4 * len(t) - 3)
+        slip, speed = [], []
+        for time in grid:
+            forward, lateral = self._velocity(float(time))
+            slip.append(abs(lateral))
+            speed.append(forward)
+        k = int(np.argmax(slip))
+        self.side_slip = float(slip[k])
+        self.side_slip_time = float(grid[k])
+        if self.side_slip > bound:
+            row = int(np.searchsorted(t, self.side_slip_time)) + 2
+            raise InvalidInputError(
+                str(path),
+                f"{self.side_slip:.3g} m/s side slip",
+                f"a record that slides at most {bound:g} m/s sideways",
+                f"near row {row} (t = {self.side_slip_time:.3g} s), the heading "
+                "column disagrees with the direction of motion",
+            )
+        distance = np.concatenate(
+            [[0.0], np.cumsum(0.5 * np.diff(grid) * (np.add(speed[1:], speed[:-1])))]
+        )
+        self._distance = PiecewiseCubic(CubicHermiteSpline(grid, distance, speed))
+        (x0, y0, h0), _, _ = self._evaluate(0.0)
+        self.start_pose = (x0, y0, h0)
+        self._heading0 = h0
+        self._end = self._point(self.end_time)
+
+    def _evaluate(self, t: float) -> tuple[list[float], list[float], list[float]]:
+        values, firsts, seconds = [], [], []
+        for spline in self._track:
+            (v,), (d,), (dd,) = spline.evaluate(t)
+            values.append(v)
+            firsts.append(d)
+            seconds.append(dd)
+        return values, firsts, seconds
+
+    def _velocity(self, t: float) -> tuple[float, float]:
+        (_, _, heading), (vx, vy, _), _ = self._evaluate(t)
+        c, s = math.cos(heading), math.sin(heading)
+        return vx * c + vy * s, -vx * s + vy * c
+
+    def _point(self, t: float) -> PathPoint:
+        (_, _, heading), (vx, vy, yaw_rate), (ax, ay, yaw_acc) = self._evaluate(t)
+        c, s = math.cos(heading), math.sin(heading)
+        lateral = -vx * s + vy * c
+        (distance,), _, _ = self._distance.evaluate(t)
+        return (
+            distance,
+            heading - self._heading0,
+            vx * c + vy * s,
+            yaw_rate,
+            ax * c + ay * s + yaw_rate * lateral,  # d/dt of the forward speed
+            yaw_acc,
+        )
+
+    def path(self, t: float) -> PathPoint:
+        """Path coordinates of the smoothed record; constant speeds after it."""
+        if t <= self.end_time:
+            return self._point(t)
+        s, turned, speed, yaw_rate, _, _ = self._end
+        tau = t - self.end_time
+        return s + speed * tau, turned + yaw_rate * tau, speed, yaw_rate, 0.0, 0.0
