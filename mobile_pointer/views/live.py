@@ -51,7 +51,7 @@ def live_view(
         frame_rate: Frames per second of the playback.
         port: Preferred web port; the next free one if it is taken.
         stdin: Where "replay" requests (a line) come from.
-        stdout: Where the URL is printed.
+        stdout: Where the URL and "replaying" are printed.
 
     Returns:
         0 once interrupted by Ctrl-C or SIGTERM.
@@ -73,6 +73,7 @@ def live_view(
                 while True:
                     if not stdin.readline():  # no terminal: wait for a signal
                         signal.pause()
+                    print("replaying", file=stdout, flush=True)
                     vis.set_animation(animation, play=True, repetitions=1)
             finally:
                 vis.window.zmq_socket.close(linger=0)

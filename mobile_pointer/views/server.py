@@ -2,10 +2,13 @@
 
 meshcat 0.3.2's ``ZMQWebSocketBridge`` binds its ZMQ socket to the host it is
 given but calls tornado's ``Application.listen(port)`` without an address,
-which listens on every interface. :class:`LoopbackBridge` forces the web
-port onto 127.0.0.1 too. Run as ``python -m mobile_pointer.views.server
-[--web-port P]``; it prints ``zmq_url=...`` and ``web_url=...`` lines and
-stops cleanly on SIGTERM or SIGINT.
+which listens on every interface. ``LoopbackBridge`` forces the web port
+onto 127.0.0.1 too (with SO_REUSEADDR, so a restarted server gets its port
+back) and keeps meshcat's connection prints and tornado's access log
+("404 GET /favicon.ico") off the terminal. Run as
+``python -m mobile_pointer.views.server [--web-port P]``; it prints
+``zmq_url=...`` and ``web_url=...`` lines and stops cleanly on SIGTERM or
+SIGINT.
 
 :class:`MeshcatServer` starts that process in its own session and stops it
 (SIGTERM, then SIGKILL) when its ``with`` block ends; the server also stops
@@ -24,6 +27,7 @@ import socket
 import subprocess
 import sys
 import time
+from typing import Any
 
 from ..errors import InvalidInputError
 
@@ -43,6 +47,10 @@ def free_port(start: int, attempts: int = 100) -> int:
     last = min(start + attempts - 1, 65535)
     for port in range(start, last + 1):
         with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as probe:
+            # As the server's own listening socket: a port whose last
+            # connections are only in TIME-WAIT (a page was loaded from the
+            # previous server) is free to listen on again.
+            probe.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
             try:
                 probe.bind((LOOPBACK, port))
             except OSError:
@@ -57,20 +65,62 @@ def free_port(start: int, attempts: int = 100) -> int:
 
 
 def _serve(web_port: int | None, parent: int | None) -> int:  # pragma: no cover
+    import tornado.httpserver
     import tornado.ioloop
+    import tornado.web
 
     from ._meshcat import zmqserver
 
+    class QuietHandler(zmqserver.WebSocketHandler):
+        """meshcat's handler without its ``opened: <object at 0x...>`` prints."""
+
+        def open(self) -> None:
+            self.bridge.websocket_pool.add(self)
+            self.bridge.send_scene(self)
+
+        def on_close(self) -> None:
+            self.bridge.websocket_pool.discard(self)
+
+    class LoopbackApplication(tornado.web.Application):
+        def listen(self, port: int, address: str | None = None, **kwargs: Any) -> Any:
+            """Listen on 127.0.0.1 only, with SO_REUSEADDR.
+
+            Without SO_REUSEADDR a port whose previous server was stopped
+            with a page open (its side of the connection in TIME-WAIT for a
+            minute) could not be listened on again.
+            """
+            listener = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
+            try:
+                listener.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+                listener.setblocking(False)
+                listener.bind((LOOPBACK, port))
+                listener.listen(128)
+            except OSError:
+                listener.close()
+                raise
+            server = tornado.httpserver.HTTPServer(self, **kwargs)
+            server.add_sockets([listener])
+            return server
+
     class LoopbackBridge(zmqserver.ZMQWebSocketBridge):
-        def make_app(self):
-            app = super().make_app()
-            listen = app.listen
-
-            def listen_on_loopback(port, address=None, **kwargs):
-                return listen(port, address=LOOPBACK, **kwargs)
-
-            app.listen = listen_on_loopback
-            return app
+        def make_app(self) -> LoopbackApplication:
+            return LoopbackApplication(
+                [
+                    (
+                        r"/static/(.*)",
+                        zmqserver.StaticFileHandlerNoCache,
+                        {
+                            "path": zmqserver.VIEWER_ROOT,
+                            "default_filename": zmqserver.VIEWER_HTML,
+                        },
+                    ),
+                    (r"/", QuietHandler, {"bridge": self}),
+                ],
+                # No access log ("404 GET /favicon.ico ..."): debug only.
+                log_function=lambda handler: LOG.debug(
+                    "%d %s", handler.get_status(), handler._request_summary()
+                ),
+            )
 
     bridge = LoopbackBridge(host=LOOPBACK, port=web_port)
     print(f"zmq_url={bridge.zmq_url}", flush=True)
