@@ -36,7 +36,7 @@ def main() -> None:
         )
         with open_page(page_path.as_uri(), width=960, height=600) as page:
             page.wait_for(["/meshcat/mobile_pointer/robot/arm/barrel/<object>"])
-            page.seek(t, [])
+            page.scrub(t)
             page.screenshot(OUT)
     print(f"wrote {OUT} (t = {t} s)")
 

@@ -4,13 +4,16 @@
 meshcat 0.3.2, listens on every network interface) just to answer
 ``static_html()``. :class:`OfflineWindow` keeps the scene tree in process,
 with the same bookkeeping as the server (last ``set_object`` per path wins,
-``delete`` prunes, one animation per node) and writes the same page: the
-meshcat JavaScript bundle and the msgpack-packed commands, inlined. The page
-needs no network and no server.
+``delete`` prunes, one animation per node) and writes a page like meshcat's:
+the meshcat JavaScript bundle and the msgpack-packed commands, inlined. The
+page needs no network and no server. Unlike meshcat's page, it applies the
+commands synchronously, in order, and then schedules the recording's clips
+(paused) so that its time slider scrubs before Play was ever pressed.
 """
 
 from __future__ import annotations
 
+import base64
 from pathlib import Path
 from typing import Any
 
@@ -30,7 +33,14 @@ _PAGE = """<!DOCTYPE html>
 </script>
 <script>
 var viewer = new MeshCat.Viewer(document.getElementById("meshcat-pane"));
+function mpCommand(base64) {{
+  viewer.handle_command_bytearray(Uint8Array.from(atob(base64), c => c.charCodeAt(0)));
+}}
 {commands}
+// meshcat's player moves only clips that have played once: schedule every
+// clip, paused at t = 0, so the time slider works before Play is pressed.
+viewer.animator.actions.forEach(action => action.play());
+viewer.animator.seek(0);
 </script>
 <style>
 body {{ margin: 0; }}
@@ -94,7 +104,10 @@ class OfflineWindow:
 
     def get_scene(self) -> str:
         """The self-contained HTML page (what ``Visualizer.static_html`` returns)."""
-        commands = "".join(_server.create_command(c) for c in self.commands())
+        commands = "".join(
+            f'mpCommand("{base64.b64encode(c).decode("ascii")}");\n'
+            for c in self.commands()
+        )
         return _PAGE.format(
             title=self.title,
             bundle=_BUNDLE.read_text(encoding="utf-8"),

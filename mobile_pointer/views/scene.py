@@ -13,14 +13,15 @@ under ``/meshcat/``:
 ``mobile_pointer/to_target``              pivot frame, x towards the target,
                                           animated; its child ``line`` (green)
                                           reaches the target
-``mobile_pointer/target``                 the target (green sphere, 1 m radius)
+``mobile_pointer/target``                 the target (magenta sphere, 1 m radius)
 ``mobile_pointer/path``                   the platform's path (dark line)
 ========================================  =====================================
 
 Poses are world poses relative to the ``mobile_pointer`` node. meshcat
 0.3.2's camera always looks at the viewer's origin, so that node is shifted
-to put the middle of the platform's path there, and the camera is placed to
-frame the whole path.
+to put the middle of the platform's path there, and the camera is placed
+behind the path, looking towards the target, with its far plane beyond the
+target (which is typically far away: 141 m in the paper's scenario).
 
 The angle between ``ray`` and ``to_target/line`` is the pointing error.
 """
@@ -44,6 +45,8 @@ ROOT = "mobile_pointer"
 #: Animated link node -> the Pinocchio joint whose frame it follows.
 LINK_JOINTS = {"platform": "platform_heading", "pan_link": "pan", "arm": "tilt"}
 RAY_LENGTH = 3.0  # [m] beyond the arm tip
+#: Colour of the target sphere (magenta: no other object has it).
+TARGET_RGBA = (0.9, 0.1, 0.9, 1.0)
 # meshcat cylinders are along their local y axis, coal's along z.
 _Y_TO_Z = np.array([[1.0, 0, 0, 0], [0, 0, -1.0, 0], [0, 1.0, 0, 0], [0, 0, 0, 1.0]])
 _Y_TO_X = np.array([[0, 1.0, 0, 0], [-1.0, 0, 0, 0], [0, 0, 1.0, 0], [0, 0, 0, 1.0]])
@@ -166,9 +169,7 @@ class PointingScene:
         line = vis[f"{ROOT}/to_target/line"]
         line.set_object(mg.Cylinder(reach, 0.005), _material((0.1, 0.7, 0.2, 0.8)))
         line.set_transform(_translation(0.5 * reach, 0, 0) @ _Y_TO_X)
-        vis[f"{ROOT}/target"].set_object(
-            mg.Sphere(1.0), _material((0.1, 0.7, 0.2, 1.0))
-        )
+        vis[f"{ROOT}/target"].set_object(mg.Sphere(1.0), _material(TARGET_RGBA))
         vis[f"{ROOT}/target"].set_transform(_translation(*self.target))
         points = np.column_stack([self.path_xy, np.full(len(self.path_xy), 0.005)])
         vis[f"{ROOT}/path"].set_object(
@@ -177,14 +178,29 @@ class PointingScene:
                 mg.LineBasicMaterial(color=0x333333),
             )
         )
-        # Centre the path on the viewer's origin (where the camera looks) and
-        # back the camera off to see all of it, from the side and above.
+        self._place_camera(vis)
+
+    def _place_camera(self, vis: meshcat.Visualizer) -> None:
+        """Frame the path, the robot and the target.
+
+        The path's centre goes to the viewer's origin (where meshcat's camera
+        looks), the camera behind the path, away from the target, and its far
+        plane (meshcat's default: 100 m) beyond the target.
+        """
         low, high = self.path_xy.min(axis=0), self.path_xy.max(axis=0)
         centre = 0.5 * (low + high)
         vis[ROOT].set_transform(_translation(-centre[0], -centre[1], 0.0))
         radius = 0.5 * float(np.linalg.norm(high - low)) + 0.5
-        x, y, z = 0.25 * radius, -1.05 * radius, 0.7 * radius
-        vis["/Cameras/default/rotated/<object>"].set_property("position", [x, z, -y])
+        towards = self.target[:2] - centre
+        distance = float(np.linalg.norm(towards))
+        ahead = towards / distance if distance > 1e-9 else np.array([0.0, 1.0])
+        side = np.array([ahead[1], -ahead[0]])
+        x, y = radius * (-1.5 * ahead + 0.5 * side)
+        z = 0.45 * radius
+        camera = vis["/Cameras/default/rotated/<object>"]
+        camera.set_property("position", [x, z, -y])  # three.js is y-up
+        reach = float(np.linalg.norm(self.target - [*centre, 0.0]))
+        camera.set_property("far", 2.0 * (reach + 2.0 * radius))
         vis["/Axes"].set_property("visible", False)  # the viewer's origin is not ours
 
     def poses(self, q: np.ndarray) -> dict[str, np.ndarray]:

@@ -64,12 +64,19 @@ _JS_READY = """
   return true;
 }
 """
-_JS_SEEK = """
-([t, paths]) => {
-  const animator = viewer.animator;
-  animator.actions.forEach(a => a.play());  // schedule clips of a paused page
-  animator.pause();
-  animator.seek(t);
+_JS_SCRUB = """
+(t) => {
+  // What a user does: move the "time" slider of the Animations folder. No
+  // Play first: the page must scrub as it was loaded.
+  const scrubber = viewer.animator.time_scrubber;
+  if (scrubber === null) throw new Error('the page has no animation slider');
+  scrubber.setValue(t);
+  viewer.render();
+  return scrubber.getValue();
+}
+"""
+_JS_POSES = """
+(paths) => {
   viewer.scene.updateMatrixWorld(true);
   const inverse = new MeshCat.THREE.Matrix4().copy(viewer.scene.matrixWorld).invert();
   const out = {};
@@ -78,8 +85,18 @@ _JS_SEEK = """
     out[p] = node ? Array.from(inverse.clone().multiply(node.object.matrixWorld)
                                       .elements) : null;
   }
-  viewer.render();
   return out;
+}
+"""
+_JS_PROJECT = """
+(path) => {
+  viewer.scene.updateMatrixWorld(true);
+  const node = window.__mpNode(path);
+  const v = new MeshCat.THREE.Vector3();
+  node.object.getWorldPosition(v);
+  const view = v.clone().applyMatrix4(viewer.camera.matrixWorldInverse);
+  v.project(viewer.camera);
+  return [v.x, v.y, -view.z, viewer.camera.near, viewer.camera.far];
 }
 """
 _JS_TREE = """
@@ -133,13 +150,33 @@ class MeshcatPage:
         """Every node path of the scene tree."""
         return self.page.evaluate(_JS_TREE)
 
-    def seek(self, t: float, paths: Sequence[str]) -> dict[str, np.ndarray | None]:
-        """Seek the recording to t [s]; world poses (4 x 4) of ``paths``."""
-        raw = self.page.evaluate(_JS_SEEK, [float(t), list(paths)])
+    def scrub(self, t: float) -> float:
+        """Set the recording's time slider to t [s]; the slider's value."""
+        return float(self.page.evaluate(_JS_SCRUB, float(t)))
+
+    def poses(self, paths: Sequence[str]) -> dict[str, np.ndarray | None]:
+        """World poses (4 x 4, meshcat's z-up world) of the nodes ``paths``."""
+        raw = self.page.evaluate(_JS_POSES, list(paths))
         return {
             p: None if m is None else np.array(m).reshape(4, 4, order="F")
             for p, m in raw.items()
         }
+
+    def project(self, path: str) -> tuple[float, float, float, float, float]:
+        """Where the camera projects the origin of node ``path``.
+
+        Returns:
+            Normalised device x and y (-1..1, y up), the distance in front of
+            the camera [m] and the camera's near and far planes [m].
+        """
+        x, y, depth, near, far = self.page.evaluate(_JS_PROJECT, path)
+        return x, y, depth, near, far
+
+    def set_visible(self, path: str, visible: bool) -> None:
+        """Show or hide node ``path`` (and its children)."""
+        self.page.evaluate(
+            "([p, v]) => { window.__mpNode(p).object.visible = v; }", [path, visible]
+        )
 
     def screenshot(self, path: Path | None = None) -> bytes:
         """PNG of the page (after a render)."""
