@@ -3,7 +3,7 @@
 The top of the data flow: nothing below imports it.
 """
 
-from .plots import FIGURES, save_figures
+from .plots import FIGURES, draw_figures, save_figures
 from .recording import draw_run, recording_html, write_recording
 from .scene import LINK_JOINTS, ROOT, PointingScene
 
@@ -12,6 +12,7 @@ __all__ = [
     "LINK_JOINTS",
     "ROOT",
     "PointingScene",
+    "draw_figures",
     "draw_run",
     "recording_html",
     "save_figures",

@@ -2,7 +2,8 @@
 
 Figures are drawn on ``matplotlib.figure.Figure`` objects directly, never
 through pyplot: no window, no display needed, and a user's interactive
-backend is left alone.
+backend is left alone. :func:`draw_figures` returns them (for inspection),
+:func:`save_figures` writes them.
 """
 
 from __future__ import annotations
@@ -16,10 +17,13 @@ import numpy as np
 from ..robot import ARM_JOINTS
 from ..simulation import Run
 
-__all__ = ["FIGURES", "save_figures"]
+__all__ = ["EARLY", "FIGURES", "draw_figures", "save_figures"]
 
 #: File names written by :func:`save_figures`.
 FIGURES = ("path.png", "states.png", "torques.png", "errors.png")
+#: Length of the start-up window shown magnified in ``torques.png`` [s]: the
+#: Riccati gains' torque peak (Fig. 6) lies in it.
+EARLY = 0.3
 _STYLE = {
     "optimal": ("tab:blue", "-"),
     "riccati": ("tab:red", "--"),
@@ -31,18 +35,20 @@ _LABEL = {
     "riccati_finite": "Riccati, finite t_f",
 }
 _JOINT_LABELS = {"pan": "pan θ2", "tilt": "tilt θ3"}
+Series = Callable[[Run, str], np.ndarray]
 
 
-def _figure(rows: int = 1, **kwargs: Any) -> tuple[Any, Any]:
+def _figure(rows: int, columns: int = 1, **kwargs: Any) -> tuple[Any, Any]:
     from matplotlib.figure import Figure
 
     figure = Figure(figsize=kwargs.pop("figsize"))
-    return figure, figure.subplots(rows, 1, **kwargs)
+    return figure, figure.subplots(rows, columns, squeeze=False, **kwargs)
 
 
-def _path(run: Run, target: tuple[float, ...], out: Path) -> None:
+def _path(run: Run, target: tuple[float, ...]) -> Any:
     c = run.columns
-    fig, ax = _figure(figsize=(6.0, 5.0))
+    fig, axes = _figure(1, figsize=(6.0, 5.0))
+    ax = axes[0, 0]
     ax.plot(c["x"], c["y"], color="0.2", lw=1.8, label="platform reference point")
     ax.plot(c["x"][0], c["y"][0], "o", color="tab:green", label="start")
     ax.plot(c["x"][-1], c["y"][-1], "s", color="tab:red", label="end")
@@ -57,22 +63,27 @@ def _path(run: Run, target: tuple[float, ...], out: Path) -> None:
         scale=25,
         label="heading",
     )
-    direction = np.array(target[:2]) - [c["x"][0], c["y"][0]]
-    span = max(np.ptp(c["x"]), np.ptp(c["y"]), 1.0)
-    arrow = 0.35 * span * direction / np.linalg.norm(direction)
-    ax.annotate(
-        "",
-        xy=(c["x"][0] + arrow[0], c["y"][0] + arrow[1]),
-        xytext=(c["x"][0], c["y"][0]),
-        arrowprops={"arrowstyle": "->", "color": "tab:orange", "lw": 2},
-    )
-    ax.plot(
-        [],
-        [],
-        color="tab:orange",
-        lw=2,
-        label=f"towards the target ({target[0]:g}, {target[1]:g}, {target[2]:g}) m",
-    )
+    start = np.array([c["x"][0], c["y"][0]])
+    direction = np.array(target[:2]) - start
+    if np.linalg.norm(direction) > 0.0:  # (a target straight above: no arrow)
+        span = max(np.ptp(c["x"]), np.ptp(c["y"]), 1.0)
+        tip = start + 0.35 * span * direction / np.linalg.norm(direction)
+        # A plotted shaft (part of the data limits, so the axes always hold
+        # it), with an arrowhead on top that is never clipped away.
+        ax.plot(
+            [start[0], tip[0]],
+            [start[1], tip[1]],
+            color="tab:orange",
+            lw=2,
+            label=f"towards the target ({target[0]:g}, {target[1]:g}, {target[2]:g}) m",
+        )
+        ax.annotate(
+            "",
+            xy=tuple(tip),
+            xytext=tuple(start),
+            arrowprops={"arrowstyle": "->", "color": "tab:orange", "lw": 2},
+            annotation_clip=False,
+        )
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
     ax.set_title("Platform path (cf. Fig. 4)")
@@ -80,33 +91,53 @@ def _path(run: Run, target: tuple[float, ...], out: Path) -> None:
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8, loc="best")
     fig.tight_layout()
-    fig.savefig(out, dpi=110)
+    return fig
+
+
+def _curves(
+    ax: Any,
+    runs: Mapping[str, Run],
+    joint: str,
+    series: Series,
+    until: float | None = None,
+) -> None:
+    """One curve per run (samples with t <= ``until`` if given)."""
+    for name, run in runs.items():
+        t = run.columns["t"]
+        kept = slice(None) if until is None else t <= until
+        color, style = _STYLE[name]
+        ax.plot(
+            t[kept],
+            series(run, joint)[kept],
+            color=color,
+            ls=style,
+            lw=1.5,
+            label=_LABEL[name],
+        )
+
+
+def _finish(fig: Any, axes: Any, title: str) -> Any:
+    axes[0, 0].set_title(title)
+    axes[0, 0].legend(fontsize=8, loc="best")
+    for ax in axes[-1]:
+        ax.set_xlabel("t [s]")
+    fig.tight_layout()
+    return fig
 
 
 def _per_joint(
     runs: Mapping[str, Run],
-    out: Path,
     title: str,
-    ylabel: str,
-    series: Callable[[Run, str], np.ndarray],
+    unit: str,
+    series: Series,
     horizon: float,
     band: Mapping[str, float] | None = None,
-    log: bool = False,
     desired: bool = False,
-) -> None:
+) -> Any:
     fig, axes = _figure(2, figsize=(7.5, 6.0), sharex=True)
-    for ax, joint in zip(axes, ARM_JOINTS, strict=True):
-        label = _JOINT_LABELS[joint]
-        for name, run in runs.items():
-            color, style = _STYLE[name]
-            ax.plot(
-                run.columns["t"],
-                series(run, joint),
-                color=color,
-                ls=style,
-                lw=1.5,
-                label=_LABEL[name],
-            )
+    for ax, joint in zip(axes[:, 0], ARM_JOINTS, strict=True):
+        ax.set_label(joint)
+        _curves(ax, runs, joint, series)
         if desired:
             first = next(iter(runs.values()))
             ax.plot(
@@ -124,19 +155,93 @@ def _per_joint(
                 lw=1,
                 label=f"admissible {band[joint]:g} rad",
             )
-            ax.axhspan(
-                1e-16 if log else 0.0, band[joint], color="tab:purple", alpha=0.07
-            )
-        ax.axvline(horizon, color="0.4", lw=0.8, ls="-.", label=f"t_f = {horizon:g} s")
-        if log:
+            ax.axhspan(1e-16, band[joint], color="tab:purple", alpha=0.07)
             ax.set_yscale("log")
-        ax.set_ylabel(f"{label} {ylabel}")
+        ax.axvline(horizon, color="0.4", lw=0.8, ls="-.", label=f"t_f = {horizon:g} s")
+        ax.set_ylabel(f"{_JOINT_LABELS[joint]} {unit}")
         ax.grid(alpha=0.3, which="both")
-    axes[0].set_title(title)
-    axes[0].legend(fontsize=8, loc="best")
-    axes[-1].set_xlabel("t [s]")
-    fig.tight_layout()
-    fig.savefig(out, dpi=110)
+    return _finish(fig, axes, title)
+
+
+def _torque(run: Run, joint: str) -> np.ndarray:
+    return run.columns[f"tau_{joint}"]
+
+
+def _torques(runs: Mapping[str, Run], horizon: float) -> Any:
+    """Torques with the URDF effort limits; beside them the start-up, magnified.
+
+    The right-hand panels show the first ``EARLY`` seconds only.
+    """
+    limits = next(iter(runs.values())).limits
+    fig, axes = _figure(2, 2, figsize=(10.5, 6.0), width_ratios=(2.0, 1.0))
+    for (whole, early), joint in zip(axes, ARM_JOINTS, strict=True):
+        whole.set_label(joint)
+        early.set_label(f"{joint}, first {EARLY:g} s")
+        _curves(whole, runs, joint, _torque)
+        _curves(early, runs, joint, _torque, until=EARLY)
+        low, high = early.dataLim.intervaly
+        pad = 0.08 * max(high - low, 1e-3)
+        if joint in limits:
+            effort = limits[joint].effort
+            for ax in (whole, early):
+                for sign in (1.0, -1.0):
+                    ax.axhline(
+                        sign * effort,
+                        color="k",
+                        lw=1,
+                        ls=(0, (5, 3)),
+                        label=f"URDF effort limit ±{effort:g} N m"
+                        if sign > 0
+                        else None,
+                    )
+        early.set_ylim(low - pad, high + pad)  # the limits show if they are near
+        early.set_xlim(0.0, EARLY)
+        whole.axvline(
+            horizon, color="0.4", lw=0.8, ls="-.", label=f"t_f = {horizon:g} s"
+        )
+        whole.set_ylabel(f"{_JOINT_LABELS[joint]} torque [N m]")
+        early.set_ylabel("torque [N m]")
+        early.set_title(f"first {EARLY:g} s", fontsize=9)
+        for ax in (whole, early):
+            ax.set_xlabel("t [s]")
+            ax.grid(alpha=0.3)
+    return _finish(fig, axes, "Arm torques (cf. Fig. 6)")
+
+
+def draw_figures(runs: Mapping[str, Run], target: tuple[float, ...]) -> dict[str, Any]:
+    """The four figures, by file name (``FIGURES``).
+
+    Args:
+        runs: Runs by gain-set name (the same platform path).
+        target: Target position [m].
+
+    Returns:
+        ``matplotlib.figure.Figure`` objects; each axes is labelled with its
+        joint (``Axes.get_label()``: ``"pan"``, ``"tilt"``, and for the
+        torques' start-up panels ``"pan, first 0.3 s"``).
+    """
+    first = next(iter(runs.values()))
+    horizon = first.horizon
+    return {
+        "path.png": _path(first, target),
+        "states.png": _per_joint(
+            runs,
+            "Desired and actual arm angles (cf. Fig. 5)",
+            "[rad]",
+            lambda r, j: r.columns[j],
+            horizon,
+            desired=True,
+        ),
+        "torques.png": _torques(runs, horizon),
+        "errors.png": _per_joint(
+            runs,
+            "Tracking error",
+            "|error| [rad]",
+            lambda r, j: np.maximum(np.abs(r.columns[f"{j}_error"]), 1e-16),
+            horizon,
+            band=first.e_max._asdict(),
+        ),
+    }
 
 
 def save_figures(
@@ -144,7 +249,7 @@ def save_figures(
     target: tuple[float, ...],
     out_dir: Path,
 ) -> list[Path]:
-    """Write the four figures into ``out_dir``.
+    """Write the four figures of :func:`draw_figures` into ``out_dir``.
 
     Args:
         runs: Runs by gain-set name (the same platform path).
@@ -154,35 +259,8 @@ def save_figures(
     Returns:
         The paths written, in ``FIGURES`` order.
     """
-    first = next(iter(runs.values()))
-    horizon = first.horizon
+    figures = draw_figures(runs, target)
     paths = [out_dir / name for name in FIGURES]
-    _path(first, target, paths[0])
-    _per_joint(
-        runs,
-        paths[1],
-        "Desired and actual arm angles (cf. Fig. 5)",
-        "[rad]",
-        lambda r, j: r.columns[j],
-        horizon,
-        desired=True,
-    )
-    _per_joint(
-        runs,
-        paths[2],
-        "Arm torques (cf. Fig. 6)",
-        "torque [N m]",
-        lambda r, j: r.columns[f"tau_{j}"],
-        horizon,
-    )
-    _per_joint(
-        runs,
-        paths[3],
-        "Tracking error",
-        "|error| [rad]",
-        lambda r, j: np.maximum(np.abs(r.columns[f"{j}_error"]), 1e-16),
-        horizon,
-        band=first.e_max._asdict(),
-        log=True,
-    )
+    for name, path in zip(FIGURES, paths, strict=True):
+        figures[name].savefig(path, dpi=110)
     return paths
