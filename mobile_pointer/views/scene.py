@@ -195,8 +195,8 @@ class PointingScene:
         distance = float(np.linalg.norm(towards))
         ahead = towards / distance if distance > 1e-9 else np.array([0.0, 1.0])
         side = np.array([ahead[1], -ahead[0]])
-        x, y = radius * (-1.5 * ahead + 0.5 * side)
-        z = 0.45 * radius
+        x, y = radius * (-1.15 * ahead + 0.45 * side)
+        z = 0.4 * radius
         camera = vis["/Cameras/default/rotated/<object>"]
         camera.set_property("position", [x, z, -y])  # three.js is y-up
         reach = float(np.linalg.norm(self.target - [*centre, 0.0]))
