@@ -66,7 +66,16 @@ class Robot:
         arm_limits: ``{"pan": JointLimits, "tilt": JointLimits}``, from the
             Pinocchio model (``effortLimit``, ``velocityLimit``, position
             limits).
+        wheel_radius: R_w [m].
+        track: b, distance between the drive wheels [m].
+        pointing_frame: The frame whose ``pointing_axis`` points.
+        pointing_axis: Unit axis in that frame.
     """
+
+    #: The pointing IK has the closed form of Eq. 6 (pan and tilt axes meet
+    #: at a pivot straight above the platform reference point).
+    closed_form_pointing = True
+    name = "paper"
 
     def __init__(self, urdf_path: Path) -> None:
         self.urdf_path = Path(urdf_path)
@@ -85,10 +94,27 @@ class Robot:
         self.arm_limits = {name: joint_limits(self.model, name) for name in ARM_JOINTS}
         self.data = self.model.createData()
         self.parameters = read_parameters(self.model, self.urdf)
-        self._model_assumption_problem = hand_model_problem(self.model)
+        self.wheel_radius = self.parameters.wheel_radius
+        self.track = self.parameters.track
+        self.pointing_frame = "arm_tip"
+        self.pointing_axis = np.array([1.0, 0.0, 0.0])
+        self._model_assumption_problem: RobotDescriptionError | None = (
+            hand_model_problem(self.model)
+        )
 
     def __repr__(self) -> str:
         return f"Robot(urdf_path={str(self.urdf_path)!r})"
+
+    def to_pinocchio(
+        self, q: np.ndarray | list[float], out: np.ndarray | None = None
+    ) -> np.ndarray:
+        """``(x, y, heading, pan, tilt)`` as this model's configuration.
+
+        Args:
+            q: Configuration, 5 numbers [m, m, rad, rad, rad].
+            out: Optional array of shape (nq,) to write into.
+        """
+        return to_pinocchio(q, out)
 
     def frame_in_world(self, q: np.ndarray, frame: str = "arm_tip") -> np.ndarray:
         """Pose of a URDF frame in the world, by Pinocchio forward kinematics.
@@ -107,7 +133,7 @@ class Robot:
             names = sorted({f.name for f in self.model.frames})
             raise RobotDescriptionError(frame, f"no such frame; frames are {names}")
         frame_id = self.model.getFrameId(frame)
-        pin.framesForwardKinematics(self.model, self.data, to_pinocchio(q))
+        pin.framesForwardKinematics(self.model, self.data, self.to_pinocchio(q))
         return self.data.oMf[frame_id].homogeneous.copy()
 
     def require_hand_model(self) -> None:

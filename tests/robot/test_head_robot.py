@@ -1,0 +1,104 @@
+"""Real heads from example-robot-data: TIAGo and PR2 on a prescribed base."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+import mobile_pointer as mp
+from mobile_pointer.robot.head import HeadRobot, _base_model, load_head_robot
+from mobile_pointer.robot.spec import CONFIGS, load_spec
+
+
+@pytest.fixture(scope="module", params=["tiago", "pr2"])
+def head(request):
+    return load_head_robot(request.param)
+
+
+def test_tiago_limits_come_from_its_urdf():
+    robot = load_head_robot("tiago")
+    pan, tilt = robot.arm_limits["pan"], robot.arm_limits["tilt"]
+    assert (pan.lower, pan.upper) == (-1.308996939, 1.308996939)
+    assert (tilt.lower, tilt.upper) == (-1.0471975512, 0.785398163397)
+    assert (pan.effort, tilt.effort, pan.velocity) == (5.197, 2.77, 3.0)
+    # Wheels: the collision cylinders' radius, the joints' separation.
+    assert robot.wheel_radius == 0.0985
+    assert robot.track == pytest.approx(2 * 0.2022, abs=1e-12)
+
+
+def test_the_reduced_model_has_the_paper_layout(head):
+    names = list(head.model.names)
+    assert names[1:4] == ["platform_x", "platform_y", "platform_heading"]
+    assert names[4:] == [head.spec.pan_joint, head.spec.tilt_joint]
+    assert head.model.nv == 5
+
+
+def test_reduced_rnea_equals_the_full_models_with_the_held_joints(head):
+    """Every other joint held at its posture, with zero rate and acceleration:
+    the reduced model's pan/tilt torques are the full model's."""
+    spec = head.spec
+    full = pin.buildModelFromUrdf(str(spec.urdf))
+    base, frame = _base_model()
+    whole = pin.appendModel(base, full, frame, pin.SE3.Identity())
+    data, reduced_data = whole.createData(), head.model.createData()
+    rng = np.random.default_rng(4)
+    pan_id, tilt_id = (whole.getJointId(j) for j in (spec.pan_joint, spec.tilt_joint))
+    for _ in range(20):
+        x, y, heading, pan, tilt = rng.uniform(-1, 1, 5)
+        v5 = rng.uniform(-1, 1, 5)
+        a5 = rng.uniform(-1, 1, 5)
+        q = pin.neutral(whole)
+        for joint, value in spec.posture.items():
+            q[whole.joints[whole.getJointId(joint)].idx_q] = value
+        q[0], q[1], q[2], q[3] = x, y, math.cos(heading), math.sin(heading)
+        v, a = np.zeros(whole.nv), np.zeros(whole.nv)
+        v[:3], a[:3] = v5[:3], a5[:3]
+        for k, jid in ((3, pan_id), (4, tilt_id)):
+            joint = whole.joints[jid]
+            q[joint.idx_q] = (pan, tilt)[k - 3]
+            v[joint.idx_v], a[joint.idx_v] = v5[k], a5[k]
+        tau = pin.rnea(whole, data, q, v, a)
+        qr = head.to_pinocchio([x, y, heading, pan, tilt])
+        tau_r = pin.rnea(head.model, reduced_data, qr, v5, a5)
+        for k, jid in ((3, pan_id), (4, tilt_id)):
+            assert tau_r[k] == pytest.approx(tau[whole.joints[jid].idx_v], abs=1e-10)
+
+
+def _edited(tmp_path, **changes):
+    text = (CONFIGS / "tiago.toml").read_text()
+    for key, value in changes.items():
+        text = text.replace(
+            next(line for line in text.splitlines() if line.startswith(f"{key} =")),
+            f'{key} = "{value}"',
+        )
+    path = tmp_path / "robot.toml"
+    path.write_text(text)
+    return path
+
+
+def test_a_joint_that_does_not_exist_is_named(tmp_path):
+    path = _edited(tmp_path, pan_joint="head_7_joint")
+    with pytest.raises(mp.RobotDescriptionError, match="pan_joint.*head_7_joint"):
+        HeadRobot(load_spec(path))
+
+
+def test_a_tilt_axis_parallel_to_the_pan_axis_is_named(tmp_path):
+    # TIAGo's arm_1_joint turns about the vertical, like its head pan joint.
+    path = _edited(tmp_path, tilt_joint="arm_1_joint")
+    with pytest.raises(mp.RobotDescriptionError, match="tilt_joint.*pan axis"):
+        HeadRobot(load_spec(path))
+    path = _edited(tmp_path, tilt_joint="torso_lift_joint")
+    with pytest.raises(mp.RobotDescriptionError, match="revolute joint is needed"):
+        HeadRobot(load_spec(path))
+
+
+def test_unknown_config_names_and_keys_are_refused(tmp_path):
+    with pytest.raises(mp.RobotDescriptionError, match="shipped.*tiago"):
+        load_spec("tiag0")
+    path = tmp_path / "r.toml"
+    path.write_text("colour = 'red'\n" + (CONFIGS / "tiago.toml").read_text())
+    with pytest.raises(mp.RobotDescriptionError, match="colour.*unknown key"):
+        load_spec(path)
