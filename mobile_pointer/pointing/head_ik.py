@@ -63,8 +63,8 @@ class HeadPointingIK:
         self, robot: Robot, target: TargetTrajectory | Sequence[float]
     ) -> None:
         if not hasattr(target, "at"):
-            target = FixedTarget(list(target))  # type: ignore[arg-type]
-        self.target: TargetTrajectory = target  # type: ignore[assignment]
+            target = FixedTarget(list(target))
+        self.target: TargetTrajectory = target
         self.robot = robot
         self.model = pin.Model(robot.model)
         self.data = self.model.createData()
@@ -116,9 +116,10 @@ class HeadPointingIK:
         q = self._q
         q[0], q[1], q[2] = platform.x, platform.y, platform.heading
         for warm in (True, False):
-            if warm and self._last is None:
+            start = self._last if warm else self._initial_guess(q, target)
+            if start is None:
                 continue
-            q[3], q[4] = self._last if warm else self._initial_guess(q, target)
+            q[3], q[4] = start
             if self._newton(q, target):
                 self._last = (float(q[3]), float(q[4]))
                 return q
