@@ -13,6 +13,8 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
+from ..errors import abbreviate
+
 __all__ = ["Bound", "Choice", "Real", "Reals", "Spec", "key"]
 
 
@@ -101,20 +103,23 @@ class Reals(Spec):
         bounds: One bound for every element, or one per component.
         names: Component names (fixes the count), e.g. ``("pan", "tilt")``.
         at_least: Fewest elements when the count is free.
+        rule: What else the list must satisfy, for messages (may be empty).
     """
 
     bounds: Bound | tuple[Bound, ...]
     names: tuple[str, ...] = ()
     at_least: int = 0
+    rule: str = ""
 
     def _bound(self, k: int) -> Bound:
         return self.bounds[k] if isinstance(self.bounds, tuple) else self.bounds
 
     def describe(self) -> str:  # noqa: D102
         if not self.names:
-            return f"a list of at least {self.at_least} numbers, each " + (
+            text = f"a list of at least {self.at_least} numbers, each " + (
                 self._bound(0).describe()
             )
+            return f"{text}, {self.rule}" if self.rule else text
         count = f"{len(self.names)} numbers ({', '.join(self.names)})"
         if isinstance(self.bounds, tuple):
             parts = [
@@ -138,7 +143,7 @@ class Reals(Spec):
                 return None, f"element {k} is not a number"
             if not self._bound(k).holds(number):
                 name = self.names[k] if self.names else f"element {k}"
-                return None, f"{name} = {item!r} is out of range"
+                return None, f"{name} = {abbreviate(item, 40)} is out of range"
             out.append(number)
         return tuple(out), ""
 

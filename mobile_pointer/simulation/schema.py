@@ -28,6 +28,7 @@ __all__ = [
     "GAIN_CHOICES",
     "MAX_FRAMES",
     "MAX_SAMPLES",
+    "MAX_SCENARIO_BYTES",
     "AnimationConfig",
     "ArmConfig",
     "GainsConfig",
@@ -43,6 +44,8 @@ GAIN_CHOICES = (*GAIN_SETS, "both", "all")
 #: Most output samples (CSV rows) and recording frames of a run.
 MAX_SAMPLES = 1_000_000
 MAX_FRAMES = 15_000  # about 10 MB of animation.html
+#: Largest scenario file read [bytes] (the paper's is under 4 kB).
+MAX_SCENARIO_BYTES = 1_000_000
 
 # Bounds keep every derived quantity finite (Q = weight / tolerance^2, the
 # Riccati solution, the integrator's steps): far beyond any real robot.
@@ -77,7 +80,11 @@ class PlatformConfig:
     )
     knot_times: tuple[float, ...] = key(
         tuple(_DEFAULT_PROFILE.times),
-        Reals(Bound(0.0, MAX_TIME, "s"), at_least=1),
+        Reals(
+            Bound(0.0, MAX_TIME, "s"),
+            at_least=1,
+            rule="strictly increasing from 0, as many as each wheel-speed list",
+        ),
         "knot times [s], strictly increasing from 0",
     )
     right_wheel_speeds: tuple[float, ...] = key(

@@ -1,0 +1,132 @@
+"""Hostile scenario files: every one refused with a short message naming it."""
+
+from __future__ import annotations
+
+import os
+
+import pytest
+
+from mobile_pointer.errors import ScenarioError, ScenarioFileError
+from mobile_pointer.simulation import load_scenario
+from mobile_pointer.simulation.schema import MAX_SCENARIO_BYTES
+
+HUGE = "1" + "0" * 400  # an integer beyond the float range (about 1.8e308)
+
+
+def _load(tmp_path, text):
+    path = tmp_path / "s.toml"
+    path.write_text(text)
+    return load_scenario(path)
+
+
+@pytest.mark.parametrize(
+    ("text", "name", "valid"),
+    [
+        (f"[simulation]\nduration = {HUGE}\n", "simulation.duration", "[0.01, 3600] s"),
+        (f"[target]\nposition = [{HUGE}, 0, 0]\n", "target.position", "+-1e+06 m"),
+        (f"[gains.pan]\ne_max = -{HUGE}\n", "gains.pan.e_max", "[1e-06, 10] rad"),
+        (f"[platform]\nknot_times = [0, {HUGE}]\n", "platform.knot_times", "3600"),
+    ],
+)
+def test_integer_beyond_float_range_names_key_and_range(tmp_path, text, name, valid):
+    with pytest.raises(ScenarioError) as info:
+        _load(tmp_path, text)
+    message = str(info.value)
+    assert message.startswith(f"{name} = ")
+    assert valid in message
+    assert len(message) < 600  # the 401-digit value is abbreviated
+
+
+@pytest.mark.parametrize(
+    "text",
+    [
+        "x = " + "[" * 100_000 + "]" * 100_000 + "\n",
+        "x = " + "{a = " * 100_000 + "1" + "}" * 100_000 + "\n",
+    ],
+)
+def test_deep_nesting_is_a_short_file_error(tmp_path, text):
+    with pytest.raises(ScenarioFileError) as info:
+        _load(tmp_path, text)
+    assert "nested too deeply" in str(info.value)
+    assert len(str(info.value)) < 300
+
+
+def test_dotted_key_with_20000_parts_is_a_short_unknown_key(tmp_path):
+    with pytest.raises(ScenarioError) as info:
+        _load(tmp_path, ".".join(["a"] * 20_000) + " = 1\n")
+    assert str(info.value).startswith("a = ")
+    assert "unknown key" in str(info.value)
+    assert len(str(info.value)) < 300
+
+
+def test_deep_unknown_key_inside_a_known_section(tmp_path):
+    with pytest.raises(ScenarioError) as info:
+        _load(tmp_path, "gains.pan." + ".".join(["b"] * 3_000) + " = 1\n")
+    assert str(info.value).startswith("gains.pan.b = ")
+    assert len(str(info.value)) < 400
+
+
+def test_quoted_dotted_key_is_unknown(tmp_path):
+    with pytest.raises(ScenarioError) as info:
+        _load(tmp_path, '"gains.pan" = {e_max = 0.004}\n')
+    assert str(info.value).startswith('"gains.pan" = ')
+    assert "unknown key" in str(info.value)
+
+
+def test_quoted_dotted_table_does_not_override_the_real_one(tmp_path):
+    text = '[gains.pan]\ne_max = 0.005\n["gains.pan"]\ne_max = 0.002\n'
+    with pytest.raises(ScenarioError, match=r'^"gains\.pan" = .*unknown key'):
+        _load(tmp_path, text)
+
+
+def test_empty_knot_times_names_knot_times_and_the_rule(tmp_path):
+    with pytest.raises(ScenarioError) as info:
+        _load(tmp_path, "[platform]\nknot_times = []\n")
+    message = str(info.value)
+    assert message.startswith("platform.knot_times = []")
+    for rule in ("at least 1", "strictly increasing", "as many as each wheel-speed"):
+        assert rule in message
+
+
+def test_huge_list_value_is_abbreviated(tmp_path):
+    values = ", ".join(["1.0"] * 100_000)
+    with pytest.raises(ScenarioError) as info:
+        _load(tmp_path, f"[target]\nposition = [{values}]\n")
+    message = str(info.value)
+    assert message.startswith("target.position = [1.0, 1.0, 1.0, ...]")
+    assert "100000 elements" in message
+    assert len(message) < 400
+
+
+@pytest.mark.parametrize("device", ["/dev/zero", "/dev/urandom"])
+def test_device_is_refused_before_reading(device):
+    with pytest.raises(ScenarioFileError, match="regular TOML file"):
+        load_scenario(device)
+
+
+def test_fifo_is_refused_without_blocking(tmp_path):
+    fifo = tmp_path / "fifo.toml"
+    os.mkfifo(fifo)  # no writer: open() would block for ever
+    with pytest.raises(ScenarioFileError, match="not a regular file"):
+        load_scenario(fifo)
+
+
+def test_directory_is_refused(tmp_path):
+    with pytest.raises(ScenarioFileError, match="a directory"):
+        load_scenario(tmp_path)
+
+
+def test_file_over_the_size_limit_is_refused(tmp_path):
+    path = tmp_path / "big.toml"
+    path.write_text("#" * MAX_SCENARIO_BYTES + "\n")
+    with pytest.raises(ScenarioFileError) as info:
+        load_scenario(path)
+    assert f"at most {MAX_SCENARIO_BYTES} bytes" in str(info.value)
+    assert f"({MAX_SCENARIO_BYTES + 1} bytes)" in str(info.value)
+
+
+def test_file_at_the_size_limit_is_read(tmp_path):
+    path = tmp_path / "full.toml"
+    text = "[simulation]\nduration = 2.0\n"
+    path.write_text(text + "#" * (MAX_SCENARIO_BYTES - len(text)))
+    assert load_scenario(path).simulation.duration == 2.0
