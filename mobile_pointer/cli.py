@@ -17,6 +17,7 @@ from typing import Any
 
 from . import __version__
 from .errors import (
+    MAX_VALUE_TEXT,
     InvalidInputError,
     MobilePointerError,
     OutputFolderError,
@@ -228,11 +229,14 @@ def _parser() -> argparse.ArgumentParser:
         help="dynamics cross-check: Pinocchio vs the "
         "hand-derived model vs the paper as printed",
     )
+    from .paper.check import MAX_SAMPLES
+
     check.add_argument(
         "--samples",
-        type=_integer(1, 1_000_000),
+        type=_integer(1, MAX_SAMPLES),
         default=1000,
-        help="number of random states, 1..1000000 (default 1000)",
+        help=f"number of random states, 1..{MAX_SAMPLES} (default 1000; "
+        "the most takes about 30 s)",
     )
     check.add_argument(
         "--seed", type=_integer(0), default=0, help="random seed, >= 0 (default 0)"
@@ -250,7 +254,10 @@ def _message(exc: MobilePointerError) -> str:
     options = {ScenarioFileError: "--config", OutputFolderError: "--out"}
     for kind, option in options.items():
         if isinstance(exc, kind) and isinstance(exc, InvalidInputError):
-            text = f"{option} {exc.value} is invalid; expected {exc.valid}"
+            value = str(exc.value)
+            if len(value) > MAX_VALUE_TEXT:  # a path of thousands of bytes
+                value = f"{value[: MAX_VALUE_TEXT - 20]}... ({len(value)} characters)"
+            text = f"{option} {value} is invalid; expected {exc.valid}"
             return f"{text} ({exc.detail})" if exc.detail else text
     return str(exc)
 

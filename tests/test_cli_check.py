@@ -45,7 +45,7 @@ def test_check_text_table():
 def test_check_rejects_bad_arguments_with_exit_2():
     result = _run("check", "--samples", "0")
     assert result.returncode == 2
-    assert "--samples" in result.stderr and "not in 1..1000000" in result.stderr
+    assert "--samples" in result.stderr and "not in 1..100000" in result.stderr
     result = _run("check", "--urdf", "/no/such/robot.urdf")
     assert result.returncode == 2
     assert "/no/such/robot.urdf" in result.stderr

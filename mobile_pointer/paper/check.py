@@ -19,8 +19,16 @@ from ..motion import PathState, world_state_from_path
 from ..robot import Robot
 from .printed import printed_arm_terms
 
-__all__ = ["SAMPLE_RANGES", "TYPICAL_PAN_ACCELERATION", "TYPICAL_STATE", "cross_check"]
+__all__ = [
+    "MAX_SAMPLES",
+    "SAMPLE_RANGES",
+    "TYPICAL_PAN_ACCELERATION",
+    "TYPICAL_STATE",
+    "cross_check",
+]
 
+#: Most random states of one check: about 30 s on one core (0.3 ms each).
+MAX_SAMPLES = 100_000
 #: Half-widths of the uniform sampling ranges (SI units).
 SAMPLE_RANGES = {
     "speed": 5.0,
@@ -82,17 +90,17 @@ def cross_check(robot: Robot, samples: int = 1000, seed: int = 0) -> dict[str, A
 
     Args:
         robot: The robot (its URDF must satisfy the hand-derived model).
-        samples: Number of random states, >= 1.
+        samples: Number of random states, 1 to ``MAX_SAMPLES``.
         seed: Seed of the random generator.
 
     Returns:
         A JSON-ready report (see ``mobile-pointer check --json``).
 
     Raises:
-        InvalidInputError: If ``samples`` < 1.
+        InvalidInputError: If ``samples`` is outside 1..MAX_SAMPLES.
     """
-    if not isinstance(samples, int) or samples < 1:
-        raise InvalidInputError("samples", samples, "an integer >= 1")
+    if not isinstance(samples, int) or not 1 <= samples <= MAX_SAMPLES:
+        raise InvalidInputError("samples", samples, f"an integer in 1..{MAX_SAMPLES}")
     robot.require_hand_model()
     pinocchio = arm_dynamics(robot, "pinocchio")
     rng = np.random.default_rng(seed)
