@@ -6,7 +6,8 @@
 * :class:`FiniteHorizonGains`: the time-varying LQR gains from the Riccati
   differential equation on [0, t_f] with no terminal weight, which the paper
   mentions and rejects. They do not depend on the initial conditions (the
-  paper says they do).
+  paper says they do). After t_f they continue with the infinite-horizon
+  gains (our choice: the criterion ends at t_f, the pointing does not).
 """
 
 from __future__ import annotations
@@ -48,7 +49,9 @@ class FiniteHorizonGains:
     changes fastest (spacing 1e-4 s at t_f, growing by 1 % per node); between
     nodes :meth:`at` interpolates (P, P') by cubic Hermite, exact to about
     1e-9 relative and cheap enough for the integrator's hot loop. After t_f
-    the problem says nothing: the gains stay at their final value, K(t_f) = 0.
+    the criterion says nothing, and its final gains K(t_f) = 0 would leave
+    the arm uncontrolled: from t_f on the gains are the infinite-horizon
+    ones (:func:`riccati_gains`, the limit of K(t) as t_f grows).
 
     Args:
         weights: The criterion's weights.
@@ -61,6 +64,8 @@ class FiniteHorizonGains:
             raise InvalidInputError("horizon", horizon, "a time > 0 s")
         self.weights = weights
         self.horizon = horizon
+        #: The gains after t_f (infinite-horizon LQR).
+        self.steady = riccati_gains(weights)
         solution = solve_ivp(
             self._rate,
             (horizon, 0.0),
@@ -117,7 +122,9 @@ class FiniteHorizonGains:
         return np.array([[p11, p12], [p12, p22]])
 
     def at(self, t: float) -> PDGains:
-        """Gains at time t [s] (t >= t_f: the final, zero, gains)."""
+        """Gains at time t [s]: K(t) up to t_f, the infinite-horizon ones after."""
+        if t > self.horizon:
+            return self.steady
         _, p12, p22 = self._interpolate(t)
         r = self.weights.r_input
         return PDGains(kp=p12 / r, kv=p22 / r)
