@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import os
 import subprocess
 import sys
@@ -133,3 +134,35 @@ def test_samples_over_the_documented_maximum_exits_2(capsys):
         main(["check", "--samples", str(MAX_SAMPLES + 1)])
     assert info.value.code == 2
     assert f"is not in 1..{MAX_SAMPLES}" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(
+    "text",
+    [
+        "[gains.pan]\ne_rate_max = 1e-6\n",
+        "[gains.tilt]\ne_rate_max = 1e-6\n",
+        "[gains.tilt]\ne_max = 10\n",
+    ],
+)
+def test_documented_gain_range_ends_work(tmp_path, capsys, text):
+    config = tmp_path / "g.toml"
+    config.write_text(text)
+    assert main(["gains", "--config", str(config), "--json"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    for name in ("optimal", "riccati"):
+        for joint in ("pan", "tilt"):
+            assert report[name][joint]["kp"] > 0 and report[name][joint]["kv"] > 0
+
+
+def test_weights_without_a_resolvable_optimum_name_the_keys_and_reason(
+    tmp_path, capsys
+):
+    config = tmp_path / "g.toml"
+    config.write_text(
+        "[gains.pan]\nposition_weight = 1e-6\ne_max = 10\n"
+        "rate_weight = 1e6\ne_rate_max = 1e-6\n"
+    )
+    err = _error(capsys, "gains", "--config", str(config))
+    assert "gains.pan = " in err and "interior optimum" in err
+    assert "1e-07 < lam t_f < 1e+07" in err
+    assert "rate_weight / e_rate_max^2" in err and "dominate" in err

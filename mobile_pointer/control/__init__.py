@@ -15,7 +15,7 @@ from .optimal import (
     critically_damped_cost_derivative,
     critically_damped_gains,
 )
-from .riccati import FiniteHorizonGains, riccati_gains
+from .riccati import FiniteHorizonGains, fastest_pole, riccati_gains
 
 __all__ = [
     "GAIN_SETS",
@@ -30,5 +30,6 @@ __all__ = [
     "critically_damped_cost_derivative",
     "critically_damped_gains",
     "design_joint_gains",
+    "fastest_pole",
     "riccati_gains",
 ]

@@ -22,7 +22,10 @@ from scipy.linalg import solve_continuous_are
 from ..errors import InvalidInputError, require_finite
 from .optimal import GainWeights, PDGains
 
-__all__ = ["FiniteHorizonGains", "riccati_gains"]
+__all__ = ["STIFF_RICCATI", "FiniteHorizonGains", "fastest_pole", "riccati_gains"]
+
+#: Above this 2 |s_fast| t_f the Riccati equation is integrated by Radau.
+STIFF_RICCATI = 1e3
 
 _DOUBLE_INTEGRATOR_A = np.array([[0.0, 1.0], [0.0, 0.0]])
 _DOUBLE_INTEGRATOR_B = np.array([[0.0], [1.0]])
@@ -40,13 +43,31 @@ def riccati_gains(weights: GainWeights) -> PDGains:
     return PDGains(kp=float(k[0, 0]), kv=float(k[0, 1]))
 
 
+def fastest_pole(gains: PDGains) -> float:
+    """Largest |s| of the error dynamics' poles, the roots of s^2 + K_v s + K_p.
+
+    Args:
+        gains: Constant PD gains (Eq. 20's K_p, K_v), both >= 0.
+
+    Returns:
+        The fastest pole's magnitude [1/s] (a complex pair: sqrt(K_p)).
+    """
+    discriminant = gains.kv * gains.kv - 4.0 * gains.kp
+    if discriminant < 0.0:
+        return float(np.sqrt(gains.kp))
+    return 0.5 * (abs(gains.kv) + float(np.sqrt(discriminant)))
+
+
 class FiniteHorizonGains:
     """Time-varying LQR gains on [0, t_f] (Riccati differential equation).
 
     ``-P' = A^T P + P A - P B R^-1 B^T P + Q``, ``P(t_f) = 0``, gains
     ``[K_p(t), K_v(t)] = R^-1 B^T P(t)``. Integrated backwards once (DOP853,
-    tolerance 1e-12) and tabulated at nodes that crowd towards t_f, where P
-    changes fastest (spacing 1e-4 s at t_f, growing by 1 % per node); between
+    tolerance 1e-12; Radau with the exact Jacobian when the equation is
+    stiff, 2 |s_fast| t_f > ``STIFF_RICCATI`` with s_fast the fastest pole
+    of the infinite-horizon loop) and tabulated at nodes that crowd towards
+    t_f, where P changes fastest (spacing 1e-4 s at t_f, or 0.1 / (2 |s_fast|)
+    if stiff, growing by 1 % per node); between
     nodes :meth:`at` interpolates (P, P') by cubic Hermite, exact to about
     1e-9 relative and cheap enough for the integrator's hot loop. After t_f
     the criterion says nothing, and its final gains K(t_f) = 0 would leave
@@ -66,19 +87,22 @@ class FiniteHorizonGains:
         self.horizon = horizon
         #: The gains after t_f (infinite-horizon LQR).
         self.steady = riccati_gains(weights)
+        rate = 2.0 * fastest_pole(self.steady)  # of P near P_inf [1/s]
+        stiff = rate * horizon > STIFF_RICCATI
         solution = solve_ivp(
             self._rate,
             (horizon, 0.0),
             [0.0, 0.0, 0.0],
-            method="DOP853",
+            method="Radau" if stiff else "DOP853",
             rtol=1e-12,
             atol=1e-12,
             dense_output=True,
+            **({"jac": self._jacobian} if stiff else {}),
         )
         if not solution.success:  # pragma: no cover - smooth, bounded problem
             raise RuntimeError(f"Riccati integration failed: {solution.message}")
         # Nodes in time-to-go tau = t_f - t: 0, 1e-4, ... growing 1 % a step.
-        to_go, step = [0.0], 1e-4
+        to_go, step = [0.0], (0.1 / rate if stiff else 1e-4)
         while to_go[-1] < horizon:
             to_go.append(min(to_go[-1] + step, horizon))
             step *= 1.01
@@ -95,6 +119,18 @@ class FiniteHorizonGains:
             -(p11 - p12 * p22 / r),
             -(2.0 * p12 + q2 - p22 * p22 / r),
         ]
+
+    def _jacobian(self, _: float, p: Sequence[float]) -> np.ndarray:
+        """d(dP/dt)/dP, for the implicit (Radau) integration."""
+        r = self.weights.r_input
+        _, p12, p22 = p
+        return np.array(
+            [
+                [0.0, 2.0 * p12 / r, 0.0],
+                [-1.0, p22 / r, p12 / r],
+                [0.0, -2.0, 2.0 * p22 / r],
+            ]
+        )
 
     def _interpolate(self, t: float) -> tuple[float, float, float]:
         t = min(max(t, 0.0), self.horizon)

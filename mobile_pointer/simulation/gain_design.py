@@ -4,18 +4,30 @@ from __future__ import annotations
 
 from typing import Any
 
+import numpy as np
+from scipy.optimize import brentq
+
 from ..control import (
     GAIN_SETS,
     FiniteHorizonGains,
     GainSchedule,
     GainWeights,
+    PDGains,
+    critically_damped_cost,
+    critically_damped_cost_derivative,
     design_joint_gains,
 )
 from ..errors import InvalidInputError, ScenarioError
 from ..robot import ARM_JOINTS
 from .schema import Scenario
 
-__all__ = ["design_gains", "gain_report", "gain_weights"]
+__all__ = ["LAM_TF_RANGE", "design_gains", "gain_report", "gain_weights"]
+
+#: Where the optimal gains' lam t_f is searched for when the control layer's
+#: grid (1e-3 to 1e4) misses it: every key of ``[gains.pan]`` and
+#: ``[gains.tilt]`` at either end of its range, at any horizon, puts the
+#: optimum between 2e-6 and 6e6.
+LAM_TF_RANGE = (1e-7, 1e7)
 
 
 def gain_weights(scenario: Scenario, joint: str) -> GainWeights:
@@ -48,24 +60,63 @@ def design_gains(scenario: Scenario, name: str) -> GainSchedule:
         raise InvalidInputError("gains", name, f"one of {GAIN_SETS}")
     per_joint = []
     for k, joint in enumerate(ARM_JOINTS):
+        weights = gain_weights(scenario, joint)
+        horizon = scenario.gains.horizon
+        e0 = scenario.gains.design_initial_error[k]
+        de0 = scenario.gains.design_initial_error_rate[k]
         try:
-            per_joint.append(
-                design_joint_gains(
-                    name,
-                    gain_weights(scenario, joint),
-                    scenario.gains.horizon,
-                    scenario.gains.design_initial_error[k],
-                    scenario.gains.design_initial_error_rate[k],
-                )
-            )
-        except InvalidInputError as exc:  # name the scenario's keys
-            raise ScenarioError(
-                f"gains.{joint}",
-                scenario.as_dict()["gains"][joint],
-                f"weights and tolerances with an interior optimum, {exc.valid}",
-                exc.detail,
-            ) from None
+            gains = design_joint_gains(name, weights, horizon, e0, de0)
+        except InvalidInputError:  # the optimum is outside the first grid
+            gains = _wide_optimal_gains(scenario, joint, weights, (horizon, e0, de0))
+        per_joint.append(gains)
     return GainSchedule(*per_joint)
+
+
+def _wide_optimal_gains(
+    scenario: Scenario,
+    joint: str,
+    weights: GainWeights,
+    args: tuple[float, float, float],
+) -> PDGains:
+    """The optimal gains (Eqs. 25-27) searched for over ``LAM_TF_RANGE``.
+
+    Raises:
+        ScenarioError: Naming the joint's weights, if J is smallest at an
+            end of the range (no interior optimum that can be resolved).
+    """
+    horizon = args[0]
+    low, high = LAM_TF_RANGE
+    grid = np.geomspace(low, high, 1401) / horizon
+    values = [critically_damped_cost(lam, weights, *args) for lam in grid]
+    best = int(np.argmin(values))
+    if best in (0, len(grid) - 1):
+        lam_tf = grid[best] * horizon
+        heavier = (
+            "the rate and input weights (rate_weight / e_rate_max^2, input_weight)"
+            if best == 0
+            else "the position weight (position_weight / e_max^2)"
+        )
+        raise ScenarioError(
+            f"gains.{joint}",
+            scenario.as_dict()["gains"][joint],
+            f"weights and tolerances with an interior optimum of J, "
+            f"{low:g} < lam t_f < {high:g}",
+            f"J is smallest at lam t_f = {lam_tf:.3g}: {heavier} dominate "
+            "the others too much",
+        )
+    try:
+        lam = brentq(
+            critically_damped_cost_derivative,
+            grid[best - 1],
+            grid[best + 1],
+            args=(weights, *args),
+            xtol=1e-300,
+            rtol=4.0 * np.finfo(float).eps,
+            maxiter=200,
+        )
+    except ValueError:  # dJ/dlam lost to rounding: J is flat to 1e-16 there
+        lam = float(grid[best])
+    return PDGains(kp=lam * lam, kv=2.0 * lam)
 
 
 def gain_report(scenario: Scenario) -> dict[str, Any]:

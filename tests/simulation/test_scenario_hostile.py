@@ -2,12 +2,14 @@
 
 from __future__ import annotations
 
+import dataclasses
 import os
 
+import numpy as np
 import pytest
 
 from mobile_pointer.errors import ScenarioError, ScenarioFileError
-from mobile_pointer.simulation import load_scenario
+from mobile_pointer.simulation import load_scenario, resolve_scenario
 from mobile_pointer.simulation.schema import MAX_SCENARIO_BYTES
 
 HUGE = "1" + "0" * 400  # an integer beyond the float range (about 1.8e308)
@@ -130,3 +132,40 @@ def test_file_at_the_size_limit_is_read(tmp_path):
     text = "[simulation]\nduration = 2.0\n"
     path.write_text(text + "#" * (MAX_SCENARIO_BYTES - len(text)))
     assert load_scenario(path).simulation.duration == 2.0
+
+
+def _gain_ends():
+    """Every [gains.<joint>] key at both ends of its schema range."""
+    from mobile_pointer.simulation.schema import JointGainsConfig
+
+    for joint in ("pan", "tilt"):
+        for f in dataclasses.fields(JointGainsConfig):
+            bound = f.metadata["spec"].bound
+            for value in (bound.low, bound.high):
+                yield joint, f.name, value
+
+
+@pytest.mark.parametrize("horizon", [0.01, 1.0, 3600.0])
+def test_every_documented_gain_range_end_has_optimal_gains(horizon):
+    """Issue 10, item 6: e_rate_max = 1e-6 and e_max = 10 were refused."""
+    from mobile_pointer.control import critically_damped_cost
+    from mobile_pointer.simulation import design_gains, gain_weights
+
+    for joint, name, value in _gain_ends():
+        scenario = resolve_scenario(
+            {
+                "gains": {"horizon": horizon, joint: {name: value}},
+                "simulation": {"duration": 3600.0},
+            }
+        )
+        gains = getattr(design_gains(scenario, "optimal"), joint)
+        lam = gains.kv / 2.0
+        assert gains.kp == pytest.approx(lam * lam, rel=1e-12)  # critically damped
+        # lam minimises J: no point of a fine grid around it is lower.
+        w = gain_weights(scenario, joint)
+        k = ("pan", "tilt").index(joint)
+        e0 = scenario.gains.design_initial_error[k]
+        cost = critically_damped_cost(lam, w, horizon, e0)
+        near = np.geomspace(lam / 1.2, lam * 1.2, 41)
+        others = [critically_damped_cost(x, w, horizon, e0) for x in near]
+        assert cost <= min(others) * (1 + 1e-14), (joint, name, value)
