@@ -6,6 +6,7 @@ import json
 import os
 import subprocess
 import sys
+import time
 
 import pytest
 
@@ -166,3 +167,23 @@ def test_weights_without_a_resolvable_optimum_name_the_keys_and_reason(
     assert "gains.pan = " in err and "interior optimum" in err
     assert "1e-07 < lam t_f < 1e+07" in err
     assert "rate_weight / e_rate_max^2" in err and "dominate" in err
+
+
+@pytest.mark.parametrize(
+    "gains",
+    [
+        "[gains.pan]\nrate_weight = 1e6\n",
+        "[gains.pan]\ne_max = 1e-6\nposition_weight = 1e6\ninput_weight = 1e-6\n",
+    ],
+)
+def test_stiff_loop_is_refused_up_front_naming_the_method(tmp_path, capsys, gains):
+    """These took 40-60 s with RK45; now refused before any run."""
+    config = tmp_path / "stiff.toml"
+    config.write_text(gains + "[simulation]\nduration = 2.0\ngains = 'all'\n")
+    out = tmp_path / "o"
+    start = time.perf_counter()
+    err = _error(capsys, "simulate", "--config", str(config), "--out", str(out))
+    assert time.perf_counter() - start < 10.0
+    assert "simulation.method = 'RK45'" in err and "'Radau' or 'LSODA'" in err
+    assert "fastest pole" in err and "200000 right-hand sides" in err
+    assert not out.exists()

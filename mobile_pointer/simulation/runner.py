@@ -1,9 +1,15 @@
 """Closed-loop simulation: prescribed platform, computed-torque arm (Section 5).
 
 The state ``(pan, tilt, pan_rate, tilt_rate)`` is integrated by
-Dormand-Prince 5(4) (``solve_ivp(method="RK45")``) with
+Dormand-Prince 5(4) (``solve_ivp(method="RK45")``, or the scenario's
+``simulation.method``) with
 :class:`~mobile_pointer.simulation.closed_loop.ClosedLoop` as right-hand
 side, then sampled on a uniform grid from the dense output.
+
+Stiff loops are found before they run: after feedback linearisation the
+error obeys ``e'' + K_v e' + K_p e = 0`` (Eq. 20), whose fastest pole s
+bounds RK45's step to about ``RK45_STABILITY / |s|``; an RK45 run estimated
+to need more than ``MAX_RHS_EVALUATIONS`` right-hand sides is refused.
 """
 
 from __future__ import annotations
@@ -14,7 +20,13 @@ import time
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from ..control import GAIN_SETS, ComputedTorqueController
+from ..control import (
+    GAIN_SETS,
+    ComputedTorqueController,
+    FiniteHorizonGains,
+    GainSchedule,
+    fastest_pole,
+)
 from ..dynamics import PrescribedPlatformPlant, arm_dynamics
 from ..errors import InvalidInputError, PointingSingularityError, ScenarioError
 from ..pointing import PointingIK
@@ -22,9 +34,33 @@ from ..robot import ARM_JOINTS, Robot
 from .closed_loop import ClosedLoop, LoopSample
 from .gain_design import design_gains
 from .run import CSV_COLUMNS, JointPair, Run, uniform_times
-from .schema import Scenario
+from .schema import MAX_RHS_EVALUATIONS, Scenario
 
-__all__ = ["PointingSimulation", "simulate"]
+__all__ = ["RK45_STABILITY", "PointingSimulation", "rk45_estimate", "simulate"]
+
+#: |h s| at which Dormand-Prince 5(4) stops being stable on the negative
+#: real axis (Hairer & Wanner, Solving ODEs II, Fig. IV.2.1: about 3.3).
+RK45_STABILITY = 3.3
+
+
+def rk45_estimate(schedule: GainSchedule, duration: float) -> tuple[float, int]:
+    """The fastest pole of the error dynamics, and RK45's cost from it.
+
+    Args:
+        schedule: Both joints' gains (finite-horizon ones count with their
+            infinite-horizon limit, the largest they reach).
+        duration: Simulated time [s].
+
+    Returns:
+        ``(|s| [1/s], right-hand sides)``: 6 per step (FSAL) of at most
+        ``RK45_STABILITY / |s|``; accuracy may need more, never fewer.
+    """
+    poles = [
+        fastest_pole(g.steady if isinstance(g, FiniteHorizonGains) else g)
+        for g in (schedule.pan, schedule.tilt)
+    ]
+    pole = max(poles)
+    return pole, math.ceil(6.0 * duration * pole / RK45_STABILITY)
 
 
 class PointingSimulation:
@@ -61,6 +97,28 @@ class PointingSimulation:
         except PointingSingularityError as exc:
             raise self._singular(exc, "at t = 0 s") from None
         self._check_reachable(np.zeros(1), np.array([reference.tilt]))
+        self._schedules: dict[str, GainSchedule] = {}
+        for name in scenario.gain_sets():  # refuse a too stiff run up front
+            self._schedule(name)
+
+    def _schedule(self, name: str) -> GainSchedule:
+        """The gains of set ``name``, once its RK45 cost is known affordable."""
+        if name in self._schedules:
+            return self._schedules[name]
+        sc = self.scenario
+        schedule = design_gains(sc, name)
+        pole, evaluations = rk45_estimate(schedule, sc.simulation.duration)
+        if sc.simulation.method == "RK45" and evaluations > MAX_RHS_EVALUATIONS:
+            raise ScenarioError(
+                "simulation.method",
+                sc.simulation.method,
+                f"'Radau' or 'LSODA' for this loop (RK45 is refused past "
+                f"{MAX_RHS_EVALUATIONS} right-hand sides, about 10 s)",
+                f"the {name} gains put the fastest pole at {pole:.3g} 1/s, so "
+                f"RK45 would need about {evaluations:.2g} right-hand sides",
+            )
+        self._schedules[name] = schedule
+        return schedule
 
     def _singular(self, exc: PointingSingularityError, when: str) -> ScenarioError:
         return ScenarioError(
@@ -81,14 +139,15 @@ class PointingSimulation:
 
         Raises:
             InvalidInputError: For an unknown gain set, naming the valid ones.
-            ScenarioError: If the pan axis passes through the target during
-                the run (pan undefined), or the desired tilt leaves the URDF's
-                tilt limits.
+            ScenarioError: If RK45 would be too slow for these gains (naming
+                ``simulation.method``), if the pan axis passes through the
+                target during the run (pan undefined), or if the desired tilt
+                leaves the URDF's tilt limits.
         """
         if name not in GAIN_SETS:
             raise InvalidInputError("gains", name, f"one of {GAIN_SETS}")
         sc = self.scenario
-        schedule = design_gains(sc, name)
+        schedule = self._schedule(name)
         loop = ClosedLoop(
             self.platform,
             self.pointing,
@@ -103,7 +162,7 @@ class PointingSimulation:
                 loop.rhs,
                 (0.0, duration),
                 x0,
-                method="RK45",
+                method=sc.simulation.method,
                 rtol=sc.simulation.rtol,
                 atol=sc.simulation.atol,
                 dense_output=True,

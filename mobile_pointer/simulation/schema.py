@@ -27,8 +27,10 @@ from .fields import Bound, Choice, Real, Reals, key
 __all__ = [
     "GAIN_CHOICES",
     "MAX_FRAMES",
+    "MAX_RHS_EVALUATIONS",
     "MAX_SAMPLES",
     "MAX_SCENARIO_BYTES",
+    "METHODS",
     "AnimationConfig",
     "ArmConfig",
     "GainsConfig",
@@ -44,6 +46,12 @@ GAIN_CHOICES = (*GAIN_SETS, "both", "all")
 #: Most output samples (CSV rows) and recording frames of a run.
 MAX_SAMPLES = 1_000_000
 MAX_FRAMES = 15_000  # about 10 MB of animation.html
+#: Integrators of ``simulation.method``: Dormand-Prince (the paper's
+#: default), or an implicit one for stiff loops.
+METHODS = ("RK45", "Radau", "LSODA")
+#: Most right-hand sides an RK45 run may be estimated to need (about 10 s);
+#: past it the run is refused before it starts, pointing at Radau or LSODA.
+MAX_RHS_EVALUATIONS = 200_000
 #: Largest scenario file read [bytes] (the paper's is under 4 kB).
 MAX_SCENARIO_BYTES = 1_000_000
 
@@ -160,8 +168,11 @@ class SimulationConfig:
 
     gains: str = key("both", Choice(GAIN_CHOICES), "gain sets to simulate")
     duration: float = key(10.0, Real(Bound(0.01, MAX_TIME, "s")), "simulated time [s]")
-    rtol: float = key(1e-7, Real(Bound(1e-13, 1e-3)), "Dormand-Prince rtol")
-    atol: float = key(1e-9, Real(Bound(1e-15, 1e-3)), "Dormand-Prince atol")
+    method: str = key(
+        "RK45", Choice(METHODS), "integrator (RK45: Dormand-Prince, the paper)"
+    )
+    rtol: float = key(1e-7, Real(Bound(1e-13, 1e-3)), "integrator rtol")
+    atol: float = key(1e-9, Real(Bound(1e-15, 1e-3)), "integrator atol")
     output_rate: float = key(
         100.0, Real(Bound(1.0, 10000.0, "Hz")), "CSV sample rate [Hz]"
     )

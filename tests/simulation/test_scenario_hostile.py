@@ -169,3 +169,55 @@ def test_every_documented_gain_range_end_has_optimal_gains(horizon):
         near = np.geomspace(lam / 1.2, lam * 1.2, 41)
         others = [critically_damped_cost(x, w, horizon, e0) for x in near]
         assert cost <= min(others) * (1 + 1e-14), (joint, name, value)
+
+
+def test_rk45_cost_estimate_matches_a_stiff_run(robot):
+    """The estimate from the fastest pole against the integrator's count."""
+    import mobile_pointer as mp
+    from mobile_pointer.control import riccati_gains
+    from mobile_pointer.simulation import design_gains
+    from mobile_pointer.simulation.runner import rk45_estimate
+
+    scenario = resolve_scenario(
+        {
+            "gains": {"pan": {"rate_weight": 1e3}},
+            "simulation": {"duration": 1.0, "gains": "riccati", "output_rate": 10},
+        }
+    )
+    pole, estimate = rk45_estimate(design_gains(scenario, "riccati"), 1.0)
+    # Independent: the closed form K_v of the LQR, and its fast root.
+    w = mp.simulation.gain_weights(scenario, "pan")
+    kv = riccati_gains(w).kv
+    kp = riccati_gains(w).kp
+    assert pole == pytest.approx((kv + (kv * kv - 4 * kp) ** 0.5) / 2, rel=1e-12)
+    measured = mp.simulate(robot, scenario, "riccati").rhs_evaluations
+    assert 0.7 * estimate < measured < 2.0 * estimate
+
+
+@pytest.mark.parametrize("method", ["Radau", "LSODA"])
+def test_stiff_methods_agree_with_rk45(robot, method):
+    import mobile_pointer as mp
+
+    data = {"simulation": {"duration": 1.0, "gains": "riccati", "output_rate": 50}}
+    reference = mp.simulate(robot, resolve_scenario(data), "riccati")
+    data["simulation"]["method"] = method
+    data["simulation"]["rtol"] = 1e-9
+    data["simulation"]["atol"] = 1e-11
+    run = mp.simulate(robot, resolve_scenario(data), "riccati")
+    for column in ("pan", "tilt", "pan_error", "tilt_error"):
+        difference = np.abs(run.columns[column] - reference.columns[column]).max()
+        assert difference < 1e-5, column  # RK45's own error at rtol 1e-7
+
+
+def test_a_stiff_loop_runs_fast_with_radau(robot):
+    import mobile_pointer as mp
+
+    scenario = resolve_scenario(
+        {
+            "gains": {"pan": {"rate_weight": 1e6}},
+            "simulation": {"duration": 2.0, "method": "Radau", "gains": "riccati"},
+        }
+    )
+    run = mp.simulate(robot, scenario, "riccati")
+    assert run.rhs_evaluations < 20_000  # RK45: 423 038 (22.7 s)
+    assert abs(run.columns["tilt_error"][-1]) < scenario.gains.tilt.e_max
