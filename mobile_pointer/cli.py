@@ -236,7 +236,7 @@ def _parser() -> argparse.ArgumentParser:
         type=_integer(1, MAX_SAMPLES),
         default=1000,
         help=f"number of random states, 1..{MAX_SAMPLES} (default 1000; "
-        "the most takes about 30 s)",
+        "the most takes about 10 s)",
     )
     check.add_argument(
         "--seed", type=_integer(0), default=0, help="random seed, >= 0 (default 0)"

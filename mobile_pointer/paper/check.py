@@ -27,7 +27,7 @@ __all__ = [
     "cross_check",
 ]
 
-#: Most random states of one check: about 30 s on one core (0.3 ms each).
+#: Most random states of one check: about 9 s on one core (85 µs each).
 MAX_SAMPLES = 100_000
 #: Half-widths of the uniform sampling ranges (SI units).
 SAMPLE_RANGES = {
