@@ -95,6 +95,7 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
     require_output_limits(scenario)
     robot = load_robot(args.urdf)
     simulation = PointingSimulation(robot, scenario)
+    simulation.require_affordable(scenario.gain_sets())
     runs = {}
     for name in scenario.gain_sets():
         LOG.info("simulating with the %s gains ...", name)

@@ -98,7 +98,14 @@ class PointingSimulation:
             raise self._singular(exc, "at t = 0 s") from None
         self._check_reachable(np.zeros(1), np.array([reference.tilt]))
         self._schedules: dict[str, GainSchedule] = {}
-        for name in scenario.gain_sets():  # refuse a too stiff run up front
+
+    def require_affordable(self, names: tuple[str, ...]) -> None:
+        """Refuse, before any of them runs, gain sets too stiff for RK45.
+
+        Raises:
+            ScenarioError: Naming ``simulation.method``, with the estimate.
+        """
+        for name in names:
             self._schedule(name)
 
     def _schedule(self, name: str) -> GainSchedule:
