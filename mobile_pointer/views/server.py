@@ -1,19 +1,12 @@
-"""A meshcat server that listens on 127.0.0.1 only, and its process control.
+"""A meshcat server on 127.0.0.1 only, and its process control.
 
-meshcat 0.3.2's ``ZMQWebSocketBridge`` binds its ZMQ socket to the host it is
-given but calls tornado's ``Application.listen(port)`` without an address,
-which listens on every interface. ``LoopbackBridge`` forces the web port
-onto 127.0.0.1 too (with SO_REUSEADDR, so a restarted server gets its port
-back) and keeps meshcat's connection prints and tornado's access log
-("404 GET /favicon.ico") off the terminal. Run as
-``python -m mobile_pointer.views.server [--web-port P]``; it prints
-``zmq_url=...`` and ``web_url=...`` lines and stops cleanly on SIGTERM or
-SIGINT.
-
-:class:`MeshcatServer` starts that process in its own session and stops it
-(SIGTERM, then SIGKILL) when its ``with`` block ends; the server also stops
-by itself within 0.5 s if the process that started it dies, so no server
-outlives the command that started it.
+meshcat 0.3.2's web server listens on every interface; ``LoopbackBridge``
+binds it to 127.0.0.1 (with SO_REUSEADDR, so a restarted server gets its
+port back) and keeps meshcat's and tornado's logs off the terminal. Run as
+``python -m mobile_pointer.views.server [--web-port P]``: it prints
+``zmq_url=...`` and ``web_url=...`` and stops on SIGTERM or SIGINT.
+:class:`MeshcatServer` runs it for a ``with`` block (SIGTERM, then SIGKILL);
+the server also stops within 0.5 s if its parent dies.
 """
 
 from __future__ import annotations
