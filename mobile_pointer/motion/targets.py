@@ -180,16 +180,16 @@ class WaypointTarget:
                 f"{len(times)} times, {len(points)} points",
                 "at least 2 waypoints, one (x, y, z) per time",
             )
-        self.times = [require_finite(f"times[{i}]", t) for i, t in enumerate(times)]
+        self.times = [require_finite(f"waypoints[{i}]", t) for i, t in enumerate(times)]
         for i in range(1, len(self.times)):
             if not self.times[i] > self.times[i - 1]:
                 raise InvalidInputError(
-                    f"times[{i}]",
+                    f"waypoints[{i}]",
                     self.times[i],
-                    f"a time > times[{i - 1}] = {self.times[i - 1]:g} s "
+                    f"a time after the one before, {self.times[i - 1]:g} s "
                     "(strictly increasing)",
                 )
-        xyz = np.array([_point(f"points[{i}]", p) for i, p in enumerate(points)])
+        xyz = np.array([_point(f"waypoints[{i}]", p) for i, p in enumerate(points)])
         spline = CubicSpline(self.times, xyz, axis=0, bc_type="clamped")
         self._spline = PiecewiseCubic(spline)
         self._first = TargetState(*xyz[0].tolist())
@@ -231,6 +231,6 @@ def target_from_csv(path: str | Path) -> WaypointTarget:
 
 
 def _row(name: str) -> str:
-    """The CSV row of ``times[k]`` (the header is row 1)."""
+    """The CSV row of ``waypoints[k]`` (the header is row 1)."""
     digits = "".join(ch for ch in name if ch.isdigit())
     return str(int(digits) + 2) if digits else "?"

@@ -15,7 +15,7 @@ from typing import Any
 
 from ..errors import abbreviate
 
-__all__ = ["Bound", "Choice", "Real", "Reals", "Spec", "key"]
+__all__ = ["Bound", "Choice", "Real", "Reals", "Rows", "Spec", "Text", "key"]
 
 
 @dataclass(frozen=True)
@@ -163,6 +163,63 @@ class Choice(Spec):
         if value not in self.options:
             return None, "unknown choice"
         return value, ""
+
+
+@dataclass(frozen=True)
+class Text(Spec):
+    """A string of at most ``most`` characters (a name or a file path)."""
+
+    what: str
+    most: int = 4096
+
+    def describe(self) -> str:  # noqa: D102
+        return f"{self.what} (a string of at most {self.most} characters)"
+
+    def convert(self, value: Any) -> tuple[Any, str]:  # noqa: D102
+        if not isinstance(value, str):
+            return None, "not a string"
+        if len(value) > self.most or "\0" in value:
+            return None, "too long"
+        return value, ""
+
+
+@dataclass(frozen=True)
+class Rows(Spec):
+    """A list of rows of named numbers, e.g. waypoints ``[[t, x, y, z], ...]``.
+
+    Attributes:
+        names: The columns of a row.
+        bounds: One bound per column.
+        at_most: Most rows accepted.
+        rule: What else the rows must satisfy, for messages (may be empty).
+    """
+
+    names: tuple[str, ...]
+    bounds: tuple[Bound, ...]
+    at_most: int = 10_000
+    rule: str = ""
+
+    def describe(self) -> str:  # noqa: D102
+        columns = ", ".join(
+            f"{n} {b.describe()}" for n, b in zip(self.names, self.bounds, strict=True)
+        )
+        header = ", ".join(self.names)
+        text = f"a list of at most {self.at_most} rows [{header}]: {columns}"
+        return f"{text}; {self.rule}" if self.rule else text
+
+    def convert(self, value: Any) -> tuple[Any, str]:  # noqa: D102
+        if not isinstance(value, Sequence) or isinstance(value, str):
+            return None, "not a list"
+        if len(value) > self.at_most:
+            return None, f"{len(value)} rows"
+        row_spec = Reals(self.bounds, self.names)
+        rows = []
+        for k, row in enumerate(value):
+            converted, reason = row_spec.convert(row)
+            if reason:
+                return None, f"row {k}: {reason}"
+            rows.append(converted)
+        return tuple(rows), ""
 
 
 def key(default: Any, spec: Spec, doc: str = "") -> Any:

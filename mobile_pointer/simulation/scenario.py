@@ -92,14 +92,43 @@ def resolve_scenario(data: Mapping[str, Any], source: str | None = None) -> Scen
     return scenario
 
 
+def _motion_checks(scenario: Scenario) -> None:
+    """Build the target's and the platform's motion once, naming bad keys.
+
+    A CSV file's problem names the key, the file, the row and the column.
+    """
+    checks = [
+        ("target", scenario.target.kind, scenario.target_trajectory),
+        ("platform", scenario.platform.kind, scenario.platform.wheel_speed_profile),
+    ]
+    if scenario.platform.kind != "wheel_speeds":  # no wheels needed: R_w = b = 1
+        checks.append(
+            (
+                "platform",
+                scenario.platform.kind,
+                lambda: scenario.platform.drive(1.0, 1.0, scenario.base_dir),
+            )
+        )
+    for section, kind, build in checks:
+        if kind == "csv" and not getattr(scenario, section).csv:
+            raise ScenarioError(
+                f"{section}.csv", "", f"a CSV file when {section}.kind = 'csv'"
+            )
+        try:
+            build()
+        except InvalidInputError as exc:
+            if kind == "csv":
+                raise ScenarioError(
+                    f"{section}.csv", exc.name, exc.valid, exc.detail
+                ) from None
+            raise ScenarioError(
+                f"{section}.{exc.name}", exc.value, exc.valid, exc.detail
+            ) from None
+
+
 def _cross_checks(scenario: Scenario) -> None:
     """Checks that involve several keys."""
-    try:
-        scenario.platform.wheel_speed_profile()
-    except InvalidInputError as exc:  # name the scenario key
-        raise ScenarioError(
-            f"platform.{exc.name}", exc.value, exc.valid, exc.detail
-        ) from None
+    _motion_checks(scenario)
     duration = scenario.simulation.duration
     if scenario.gains.horizon > duration:
         raise ScenarioError(

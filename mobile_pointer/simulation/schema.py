@@ -11,19 +11,14 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass, field
-from typing import Any
+from pathlib import Path
+from typing import Any, Protocol
 
 from ..control import GAIN_SETS
 from ..dynamics import DYNAMICS_METHODS
-from ..motion import (
-    MAX_TIME,
-    PlatformTrajectory,
-    WheelDrive,
-    WheelSpeedProfile,
-    default_wheel_speed_profile,
-)
-from ..robot import RobotParameters
+from ..motion import MAX_TIME, PlatformTrajectory, TargetTrajectory
 from .fields import Bound, Choice, Real, Reals, key
+from .motion_schema import PlatformConfig, RobotConfig, TargetConfig
 
 __all__ = [
     "GAIN_CHOICES",
@@ -37,6 +32,7 @@ __all__ = [
     "GainsConfig",
     "JointGainsConfig",
     "PlatformConfig",
+    "RobotConfig",
     "Scenario",
     "SimulationConfig",
     "TargetConfig",
@@ -61,57 +57,22 @@ MAX_SCENARIO_BYTES = 1_000_000
 _DISTANCE = Bound(0.0, 1e6, "m", magnitude=True)
 _ANGLE = Bound(0.0, 1000.0, "rad", magnitude=True)
 _ARM_RATE = Bound(0.0, 100.0, "rad/s", magnitude=True)
-_WHEEL_SPEED = Bound(0.0, 1000.0, "rad/s", magnitude=True)
 _WEIGHT = Real(Bound(1e-6, 1e6))
 _ARM = ("pan", "tilt")
-_DEFAULT_PROFILE = default_wheel_speed_profile()
 
 
-@dataclass(frozen=True)
-class TargetConfig:
-    """``[target]``: what the arm points at."""
+class Wheels(Protocol):
+    """Anything with drive wheels: a robot, or its parameters."""
 
-    position: tuple[float, ...] = key(
-        (100.0, 100.0, 10.0),
-        Reals(_DISTANCE, ("x", "y", "z")),
-        "target in the world frame [m] (Table 2)",
-    )
+    @property
+    def wheel_radius(self) -> float:
+        """Wheel radius R_w [m]."""
+        ...
 
-
-@dataclass(frozen=True)
-class PlatformConfig:
-    """``[platform]``: the prescribed motion, as wheel-speed knots."""
-
-    initial_pose: tuple[float, ...] = key(
-        (0.0, 0.0, 0.0),
-        Reals((_DISTANCE, _DISTANCE, _ANGLE), ("x", "y", "heading")),
-        "pose at t = 0 [m, m, rad]",
-    )
-    knot_times: tuple[float, ...] = key(
-        tuple(_DEFAULT_PROFILE.times),
-        Reals(
-            Bound(0.0, MAX_TIME, "s"),
-            at_least=1,
-            rule="strictly increasing from 0, as many as each wheel-speed list",
-        ),
-        "knot times [s], strictly increasing from 0",
-    )
-    right_wheel_speeds: tuple[float, ...] = key(
-        tuple(_DEFAULT_PROFILE.right),
-        Reals(_WHEEL_SPEED),
-        "right-wheel speed at each knot [rad/s]",
-    )
-    left_wheel_speeds: tuple[float, ...] = key(
-        tuple(_DEFAULT_PROFILE.left),
-        Reals(_WHEEL_SPEED),
-        "left-wheel speed at each knot [rad/s]",
-    )
-
-    def wheel_speed_profile(self) -> WheelSpeedProfile:
-        """The platform's wheel-speed profile."""
-        return WheelSpeedProfile(
-            self.knot_times, self.right_wheel_speeds, self.left_wheel_speeds
-        )
+    @property
+    def track(self) -> float:
+        """Track b [m]."""
+        ...
 
 
 @dataclass(frozen=True)
@@ -194,6 +155,7 @@ class Scenario:
     """A resolved scenario: every key present and checked.
 
     Attributes:
+        robot: ``[robot]``.
         target: ``[target]``.
         platform: ``[platform]``.
         arm: ``[arm]``.
@@ -203,6 +165,7 @@ class Scenario:
         source: The file it was read from, or None (not a key).
     """
 
+    robot: RobotConfig = field(default_factory=RobotConfig)
     target: TargetConfig = field(default_factory=TargetConfig)
     platform: PlatformConfig = field(default_factory=PlatformConfig)
     arm: ArmConfig = field(default_factory=ArmConfig)
@@ -216,12 +179,20 @@ class Scenario:
         choice = self.simulation.gains
         return {"both": ("optimal", "riccati"), "all": GAIN_SETS}.get(choice, (choice,))
 
-    def platform_trajectory(self, params: RobotParameters) -> PlatformTrajectory:
+    @property
+    def base_dir(self) -> Path:
+        """Where relative file paths start: the scenario file's folder."""
+        return Path(self.source).parent if self.source else Path.cwd()
+
+    def platform_trajectory(self, wheels: Wheels) -> PlatformTrajectory:
         """The platform's motion on a robot with these wheels (R_w, b)."""
-        drive = WheelDrive(
-            self.platform.wheel_speed_profile(), params.wheel_radius, params.track
-        )
-        return PlatformTrajectory(drive, self.platform.initial_pose)
+        drive = self.platform.drive(wheels.wheel_radius, wheels.track, self.base_dir)
+        start = getattr(drive, "start_pose", self.platform.initial_pose)
+        return PlatformTrajectory(drive, start)
+
+    def target_trajectory(self) -> TargetTrajectory:
+        """The target's motion."""
+        return self.target.trajectory(self.base_dir)
 
     def joint_gains(self, joint: str) -> JointGainsConfig:
         """``gains.pan`` or ``gains.tilt``."""
