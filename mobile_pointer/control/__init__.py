@@ -8,6 +8,14 @@ from .controller import (
     GainValues,
     design_joint_gains,
 )
+from .discrete import ArmMeasurement, DiscreteController
+from .laws import (
+    CONTROL_LAWS,
+    ArmController,
+    SimplifiedLawController,
+    clamp_tilt,
+    controller_for_law,
+)
 from .optimal import (
     GainWeights,
     PDGains,
@@ -18,14 +26,21 @@ from .optimal import (
 from .riccati import FiniteHorizonGains, riccati_gains
 
 __all__ = [
+    "CONTROL_LAWS",
     "GAIN_SETS",
     "ArmCommand",
+    "ArmController",
+    "ArmMeasurement",
     "ComputedTorqueController",
+    "DiscreteController",
     "FiniteHorizonGains",
     "GainSchedule",
     "GainValues",
     "GainWeights",
     "PDGains",
+    "SimplifiedLawController",
+    "clamp_tilt",
+    "controller_for_law",
     "critically_damped_cost",
     "critically_damped_cost_derivative",
     "critically_damped_gains",

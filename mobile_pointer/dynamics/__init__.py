@@ -10,6 +10,7 @@ from .arm import (
     arm_dynamics,
     hand_derived_terms,
 )
+from .model_error import scaled_arm_model, with_payload
 from .plant import PrescribedPlatformPlant
 from .reactions import PlatformReactions, platform_reactions
 
@@ -25,4 +26,6 @@ __all__ = [
     "arm_dynamics",
     "hand_derived_terms",
     "platform_reactions",
+    "scaled_arm_model",
+    "with_payload",
 ]

@@ -14,6 +14,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import InvalidInputError, ScenarioError, ScenarioFileError
+from .conditions_schema import check_conditions
 from .fields import Spec
 from .schema import MAX_FRAMES, MAX_SAMPLES, Scenario
 
@@ -79,6 +80,13 @@ def resolve_scenario(data: Mapping[str, Any], source: str | None = None) -> Scen
 
 def _cross_checks(scenario: Scenario) -> None:
     """Checks that involve several keys."""
+    check_conditions(
+        scenario.controller,
+        scenario.sensors,
+        scenario.model_error,
+        scenario.disturbance,
+        scenario.arm.controller_model,
+    )
     try:
         scenario.platform.wheel_speed_profile()
     except InvalidInputError as exc:  # name the scenario key

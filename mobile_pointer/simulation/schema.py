@@ -22,6 +22,13 @@ from ..motion import (
     default_wheel_speed_profile,
 )
 from ..robot import RobotParameters
+from .conditions_schema import (
+    ActuatorsConfig,
+    ControllerConfig,
+    DisturbanceConfig,
+    ModelErrorConfig,
+    SensorsConfig,
+)
 from .fields import Bound, Choice, Real, Reals, key
 
 __all__ = [
@@ -181,6 +188,11 @@ class Scenario:
         gains: ``[gains]`` with ``[gains.pan]`` and ``[gains.tilt]``.
         simulation: ``[simulation]``.
         animation: ``[animation]``.
+        actuators: ``[actuators]`` (real-world conditions; defaults: ideal).
+        controller: ``[controller]``.
+        sensors: ``[sensors]``.
+        model_error: ``[model_error]``.
+        disturbance: ``[disturbance]``.
         source: The file it was read from, or None (not a key).
     """
 
@@ -190,6 +202,11 @@ class Scenario:
     gains: GainsConfig = field(default_factory=GainsConfig)
     simulation: SimulationConfig = field(default_factory=SimulationConfig)
     animation: AnimationConfig = field(default_factory=AnimationConfig)
+    actuators: ActuatorsConfig = field(default_factory=ActuatorsConfig)
+    controller: ControllerConfig = field(default_factory=ControllerConfig)
+    sensors: SensorsConfig = field(default_factory=SensorsConfig)
+    model_error: ModelErrorConfig = field(default_factory=ModelErrorConfig)
+    disturbance: DisturbanceConfig = field(default_factory=DisturbanceConfig)
     source: str | None = field(default=None, compare=False)
 
     def gain_sets(self) -> tuple[str, ...]:

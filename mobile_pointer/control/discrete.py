@@ -1,0 +1,108 @@
+"""A controller that runs at its own rate, with a latency (issue 11).
+
+One call of :meth:`DiscreteController.step` per tick: the arm measurements
+and the platform's state (as the robot knows them) in, the torques to apply
+now out. The torque computed at tick k is applied at tick ``k + latency
+ticks`` (the latency buffer is inside); until the buffer has filled, the
+first command is repeated. Between ticks the caller holds the torque (zero-
+order hold). The law itself is any :data:`~mobile_pointer.control.laws.
+ArmController` (Eqs. 18, 20 for the paper's).
+"""
+
+from __future__ import annotations
+
+from collections import deque
+from typing import NamedTuple
+
+import numpy as np
+
+from ..motion import PlatformState, motion_in_world
+from ..pointing import PointingIK
+from .controller import ArmCommand
+from .laws import ArmController, clamp_tilt
+
+__all__ = ["ArmMeasurement", "DiscreteController"]
+
+
+class ArmMeasurement(NamedTuple):
+    """What the arm's sensors report at one tick.
+
+    Attributes:
+        pan: Pan angle [rad].
+        tilt: Tilt angle [rad].
+        pan_rate: Pan rate [rad/s].
+        tilt_rate: Tilt rate [rad/s].
+    """
+
+    pan: float
+    tilt: float
+    pan_rate: float
+    tilt_rate: float
+
+
+class DiscreteController:
+    """Pointing IK and a control law, called once per tick.
+
+    Args:
+        pointing: The pointing IK (Eq. 6, corrected).
+        law: The control law, e.g. ``ComputedTorqueController``.
+        tilt_limits: ``(lower, upper)`` [rad]: the desired tilt is clamped
+            to them (an unreachable target holds the arm at the limit).
+        latency_ticks: Ticks from measurement to applied torque (>= 0).
+    """
+
+    def __init__(
+        self,
+        pointing: PointingIK,
+        law: ArmController,
+        tilt_limits: tuple[float, float],
+        latency_ticks: int = 0,
+    ) -> None:
+        if latency_ticks < 0:
+            raise ValueError(f"latency_ticks = {latency_ticks}, expected >= 0")
+        self.pointing = pointing
+        self.law = law
+        self.tilt_limits = tilt_limits
+        self.latency_ticks = latency_ticks
+        self._buffer: deque[ArmCommand] = deque()
+        self._q = np.zeros(5)
+        self._v = np.zeros(5)
+        self._a = np.zeros(3)
+
+    def reset(self) -> None:
+        """Forget the latency buffer (before a new run)."""
+        self._buffer.clear()
+
+    def step(
+        self, t: float, measurement: ArmMeasurement, platform: PlatformState
+    ) -> ArmCommand:
+        """One tick.
+
+        Args:
+            t: Tick time [s] (the measurement's time).
+            measurement: The arm's measured angles and rates.
+            platform: The platform's state as the robot knows it.
+
+        Returns:
+            The command to apply from now to the next tick (computed
+            ``latency_ticks`` ticks ago); its errors are those the
+            controller saw then.
+        """
+        reference = clamp_tilt(self.pointing.reference(platform), *self.tilt_limits)
+        vx, vy, ax, ay = motion_in_world(
+            platform.heading, platform.speed, platform.yaw_rate, platform.acceleration
+        )
+        q, v, a = self._q, self._v, self._a
+        q[0], q[1], q[2] = platform.x, platform.y, platform.heading
+        q[3], q[4] = measurement.pan, measurement.tilt
+        v[0], v[1], v[2] = vx, vy, platform.yaw_rate
+        v[3], v[4] = measurement.pan_rate, measurement.tilt_rate
+        a[0], a[1], a[2] = ax, ay, platform.yaw_acceleration
+        command = self.law.command(t, q, v, a, reference)
+        if self.latency_ticks == 0:
+            return command
+        buffer = self._buffer
+        if not buffer:
+            buffer.extend([command] * self.latency_ticks)
+        buffer.append(command)
+        return buffer.popleft()
