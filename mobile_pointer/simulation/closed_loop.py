@@ -4,20 +4,30 @@ Platform state, pointing IK (Eq. 6, corrected), computed torque (Eqs. 18,
 20, on the controller's model) and the plant (ABA on its own model), in that
 order. This is the integrator's hot path: preallocated arrays, no look-ups,
 no checks (the scenario was checked once).
+
+Real-world conditions (issue 11) enter here too: the desired tilt is clamped
+to the URDF range, the applied torque may saturate, a platform yaw
+disturbance may move the plant's platform (not the controller's), and the
+torque may be held from the last controller tick (discrete control).
 """
 
 from __future__ import annotations
 
+import math
+from collections.abc import Callable
 from typing import NamedTuple
 
 import numpy as np
 
-from ..control import ComputedTorqueController
+from ..control import ArmController, clamp_tilt
 from ..dynamics import PrescribedPlatformPlant
-from ..motion import PlatformTrajectory, motion_in_world
-from ..pointing import PointingIK
+from ..motion import PlatformState, PlatformTrajectory, motion_in_world
+from ..pointing import PointingIK, PointingReference, wrap_angle
 
-__all__ = ["ClosedLoop", "LoopSample"]
+__all__ = ["ClosedLoop", "HeldCommand", "LoopSample"]
+
+#: ``t -> (heading offset, yaw rate, yaw acceleration)`` of a disturbance.
+Disturbance = Callable[[float], tuple[float, float, float]]
 
 
 class LoopSample(NamedTuple):
@@ -35,12 +45,16 @@ class LoopSample(NamedTuple):
         tilt_rate_des: Desired tilt rate [rad/s].
         pan_acc_des: Desired pan acceleration [rad/s^2].
         tilt_acc_des: Desired tilt acceleration [rad/s^2].
-        tau_pan: Pan torque [N m].
-        tau_tilt: Tilt torque [N m].
-        pan_error: Pan error, wrapped to (-pi, pi] [rad].
+        tau_pan: Pan torque the controller commands [N m].
+        tau_tilt: Tilt torque the controller commands [N m].
+        pan_error: Pan pointing error, wrapped to (-pi, pi] [rad].
         tilt_error: Tilt error [rad].
         pan_acc: Pan acceleration of the plant [rad/s^2].
         tilt_acc: Tilt acceleration of the plant [rad/s^2].
+        pan_measured: Pan the controller last measured [rad].
+        tilt_measured: Tilt the controller last measured [rad].
+        tau_pan_applied: Pan torque the plant receives (saturated) [N m].
+        tau_tilt_applied: Tilt torque the plant receives [N m].
     """
 
     x: float
@@ -60,6 +74,26 @@ class LoopSample(NamedTuple):
     tilt_error: float
     pan_acc: float
     tilt_acc: float
+    pan_measured: float
+    tilt_measured: float
+    tau_pan_applied: float
+    tau_tilt_applied: float
+
+
+class HeldCommand(NamedTuple):
+    """The torque held since the last controller tick, and what it saw.
+
+    Attributes:
+        tau_pan: Commanded pan torque [N m].
+        tau_tilt: Commanded tilt torque [N m].
+        pan_measured: The tick's measured pan [rad].
+        tilt_measured: The tick's measured tilt [rad].
+    """
+
+    tau_pan: float
+    tau_tilt: float
+    pan_measured: float
+    tilt_measured: float
 
 
 class ClosedLoop:
@@ -68,56 +102,156 @@ class ClosedLoop:
     Args:
         platform: The prescribed platform motion.
         pointing: The pointing IK (target and pivot height).
-        controller: The computed-torque controller.
+        controller: The controller (any law of ``CONTROL_LAWS``).
         plant: The arm's forward dynamics.
+        tilt_limits: ``(lower, upper)`` [rad]: the desired tilt is clamped to
+            them (None: never clamped).
+        torque_limits: ``(pan, tilt)`` effort limits [N m] at which the
+            applied torque saturates (None: no saturation).
+        disturbance: A platform yaw disturbance on the plant (None: none).
     """
 
     def __init__(
         self,
         platform: PlatformTrajectory,
         pointing: PointingIK,
-        controller: ComputedTorqueController,
+        controller: ArmController,
         plant: PrescribedPlatformPlant,
+        tilt_limits: tuple[float, float] | None = None,
+        torque_limits: tuple[float, float] | None = None,
+        disturbance: Disturbance | None = None,
     ) -> None:
         self.platform = platform
         self.pointing = pointing
         self.controller = controller
         self.plant = plant
+        self.tilt_limits = tilt_limits or (-math.inf, math.inf)
+        self.torque_limits = torque_limits
+        self.disturbance = disturbance
         self._q = np.zeros(5)
         self._v = np.zeros(5)
         self._a = np.zeros(3)
+        self._qd = np.zeros(5)
+        self._vd = np.zeros(5)
+        self._ad = np.zeros(3)
         self.last_time = 0.0
 
     def sample(
-        self, t: float, pan: float, tilt: float, pan_rate: float, tilt_rate: float
+        self,
+        t: float,
+        pan: float,
+        tilt: float,
+        pan_rate: float,
+        tilt_rate: float,
+        held: HeldCommand | None = None,
     ) -> LoopSample:
-        """Everything at time t [s] for the arm state given [rad, rad/s]."""
+        """Everything at time t [s] for the arm state given [rad, rad/s].
+
+        With ``held`` the plant gets the held command (discrete control);
+        the errors are still those of the true state against the reference.
+        """
+        p, reference = self._prepare(t, pan, tilt, pan_rate, tilt_rate)
+        q, v, a = self._q, self._v, self._a
+        tau_pan, tau_tilt, pan_error, tilt_error = self.controller.command(
+            t, q, v, a, reference
+        )
+        pan_measured, tilt_measured = pan, tilt
+        if held is not None:
+            tau_pan, tau_tilt, pan_measured, tilt_measured = held
+        applied_pan, applied_tilt = tau_pan, tau_tilt
+        if self.torque_limits is not None:
+            applied_pan, applied_tilt = saturate(tau_pan, tau_tilt, self.torque_limits)
+        heading = p.heading
+        if self.disturbance is not None:
+            q, v, a = self._disturbed(t)
+            heading = q[2]
+            pan_error = wrap_angle(pan_error + q[2] - p.heading)
+        pan_acc, tilt_acc = self.plant.arm_acceleration(
+            q, v, a, (applied_pan, applied_tilt)
+        )
+        return LoopSample(
+            p.x,
+            p.y,
+            heading,
+            p.speed,
+            p.yaw_rate,
+            *reference,
+            tau_pan,
+            tau_tilt,
+            pan_error,
+            tilt_error,
+            pan_acc,
+            tilt_acc,
+            pan_measured,
+            tilt_measured,
+            applied_pan,
+            applied_tilt,
+        )
+
+    def _prepare(
+        self, t: float, pan: float, tilt: float, pan_rate: float, tilt_rate: float
+    ) -> tuple[PlatformState, PointingReference]:
+        """Platform state, clamped reference; fills the q, v, a work arrays."""
         self.last_time = t
         p = self.platform.state(t)
         reference = self.pointing.reference(p)
+        lower, upper = self.tilt_limits
+        if not lower <= reference.tilt <= upper:
+            reference = clamp_tilt(reference, lower, upper)
         vx, vy, ax, ay = motion_in_world(p.heading, p.speed, p.yaw_rate, p.acceleration)
         q, v, a = self._q, self._v, self._a
         q[0], q[1], q[2], q[3], q[4] = p.x, p.y, p.heading, pan, tilt
         v[0], v[1], v[2], v[3], v[4] = vx, vy, p.yaw_rate, pan_rate, tilt_rate
         a[0], a[1], a[2] = ax, ay, p.yaw_acceleration
-        command = self.controller.command(t, q, v, a, reference)
-        pan_acc, tilt_acc = self.plant.arm_acceleration(
-            q, v, a, (command.tau_pan, command.tau_tilt)
-        )
-        return LoopSample(
-            p.x,
-            p.y,
-            p.heading,
-            p.speed,
-            p.yaw_rate,
-            *reference,
-            *command,
-            pan_acc,
-            tilt_acc,
-        )
+        return p, reference
+
+    def _disturbed(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The plant's platform: the nominal one with the yaw disturbance."""
+        offset, rate, acceleration = self.disturbance(t)  # type: ignore[misc]
+        qd, vd, ad = self._qd, self._vd, self._ad
+        qd[:], vd[:], ad[:] = self._q, self._v, self._a
+        qd[2] += offset
+        vd[2] += rate
+        ad[2] += acceleration
+        return qd, vd, ad
+
+    def plant_rhs(
+        self, t: float, state: np.ndarray, torque: tuple[float, float]
+    ) -> tuple[float, float, float, float]:
+        """d/dt of the arm state under a held (applied) torque, no controller."""
+        pan, tilt, pan_rate, tilt_rate = state.tolist()
+        p = self.platform.state(t)
+        vx, vy, ax, ay = motion_in_world(p.heading, p.speed, p.yaw_rate, p.acceleration)
+        q, v, a = self._q, self._v, self._a
+        q[0], q[1], q[2], q[3], q[4] = p.x, p.y, p.heading, pan, tilt
+        v[0], v[1], v[2], v[3], v[4] = vx, vy, p.yaw_rate, pan_rate, tilt_rate
+        a[0], a[1], a[2] = ax, ay, p.yaw_acceleration
+        if self.disturbance is not None:
+            q, v, a = self._disturbed(t)
+        pan_acc, tilt_acc = self.plant.arm_acceleration(q, v, a, torque)
+        return pan_rate, tilt_rate, pan_acc, tilt_acc
 
     def rhs(self, t: float, state: np.ndarray) -> tuple[float, float, float, float]:
         """d/dt of ``(pan, tilt, pan_rate, tilt_rate)`` (for ``solve_ivp``)."""
         pan, tilt, pan_rate, tilt_rate = state.tolist()
-        sample = self.sample(t, pan, tilt, pan_rate, tilt_rate)
-        return pan_rate, tilt_rate, sample.pan_acc, sample.tilt_acc
+        _, reference = self._prepare(t, pan, tilt, pan_rate, tilt_rate)
+        q, v, a = self._q, self._v, self._a
+        command = self.controller.command(t, q, v, a, reference)
+        torque = command[0], command[1]
+        if self.torque_limits is not None:
+            torque = saturate(torque[0], torque[1], self.torque_limits)
+        if self.disturbance is not None:
+            q, v, a = self._disturbed(t)
+        pan_acc, tilt_acc = self.plant.arm_acceleration(q, v, a, torque)
+        return pan_rate, tilt_rate, pan_acc, tilt_acc
+
+
+def saturate(
+    tau_pan: float, tau_tilt: float, limits: tuple[float, float]
+) -> tuple[float, float]:
+    """Each torque clipped to ``[-limit, limit]`` [N m]."""
+    pan_limit, tilt_limit = limits
+    return (
+        min(max(tau_pan, -pan_limit), pan_limit),
+        min(max(tau_tilt, -tilt_limit), tilt_limit),
+    )

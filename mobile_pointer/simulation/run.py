@@ -62,8 +62,11 @@ class Run:
         wall_time_s: Integration wall time [s].
         configuration: ``t -> (x, y, heading, pan, tilt)`` at any time of the
             run, from the integrator's dense output (for animations).
-        limits: The URDF's arm joint limits (reported against the run; the
-            controller does not saturate).
+        limits: The URDF's arm joint limits (reported against the run).
+        torque_limited: Whether the applied torques saturated at the limits'
+            efforts (``actuators.limits = "urdf"``).
+        unreachable_time: Time the target was out of the tilt range (the
+            desired tilt clamped to it) [s], from the output samples.
     """
 
     name: str
@@ -76,6 +79,8 @@ class Run:
     wall_time_s: float
     configuration: Callable[[float], np.ndarray] = field(repr=False)
     limits: dict[str, JointLimits] = field(default_factory=dict)
+    torque_limited: bool = False
+    unreachable_time: float = 0.0
 
     def warnings(self) -> list[str]:
         """What a user should know: missed tolerance, limits exceeded."""
@@ -96,7 +101,7 @@ class Run:
                 ("rate", f"{joint}_rate", limit.velocity, "rad/s"),
             ):
                 peak = float(np.max(np.abs(self.columns[column])))
-                if peak > most:
+                if peak > most and not (what == "torque" and self.torque_limited):
                     out.append(
                         f"{self.name} gains: peak {joint} {what} {peak:.3g} {unit} "
                         f"exceeds the URDF limit {most:g} {unit} (the controller "
@@ -143,7 +148,49 @@ class Run:
             "over_velocity_limit": {
                 j: peak(f"{j}_rate") > lim.velocity for j, lim in self.limits.items()
             },
+            **self.condition_metrics(),
             "warnings": self.warnings(),
             "rhs_evaluations": self.rhs_evaluations,
             "wall_time_s": self.wall_time_s,
         }
+
+    def condition_metrics(self) -> dict[str, Any]:
+        """Summary entries on real-world conditions, from the output samples.
+
+        ``saturated_fraction``: share of samples whose commanded torque is
+        beyond the effort limit (0 unless torques are limited);
+        ``settling_time``: time of the last sample with ``|e| > e_max`` (0 if
+        none, None if that is the last sample); ``tolerance_met``: ``|e| <=
+        e_max`` at every sample from t_f on, on both joints.
+        """
+        c = self.columns
+        after = c["t"] >= self.horizon
+        out: dict[str, Any] = {
+            "applied_peak_torque": {},
+            "saturated_fraction": {},
+            "rms_error_after_tf": {},
+            "settling_time": {},
+        }
+        met = True
+        for j in ARM_JOINTS:
+            applied = np.abs(c[f"tau_{j}_applied"])
+            out["applied_peak_torque"][j] = float(np.max(applied))
+            over = np.abs(c[f"tau_{j}"]) > self.limits[j].effort
+            limited = self.torque_limited and j in self.limits
+            out["saturated_fraction"][j] = float(np.mean(over)) if limited else 0.0
+            error = np.abs(c[f"{j}_error"])
+            late = error[after]
+            out["rms_error_after_tf"][j] = (
+                float(np.sqrt(np.mean(late * late))) if after.any() else None
+            )
+            outside = np.flatnonzero(error > getattr(self.e_max, j))
+            if outside.size == 0:
+                out["settling_time"][j] = 0.0
+            elif outside[-1] == error.size - 1:
+                out["settling_time"][j] = None
+            else:
+                out["settling_time"][j] = float(c["t"][outside[-1]])
+            met = met and bool(np.all(late <= getattr(self.e_max, j)))
+        out["tolerance_met"] = met
+        out["unreachable_time"] = self.unreachable_time
+        return out

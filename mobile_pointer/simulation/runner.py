@@ -10,17 +10,19 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Callable
 
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from ..control import GAIN_SETS, ComputedTorqueController
-from ..dynamics import PrescribedPlatformPlant, arm_dynamics
+from ..control import GAIN_SETS, DiscreteController, controller_for_law
 from ..errors import InvalidInputError, PointingSingularityError, ScenarioError
 from ..pointing import PointingIK
 from ..robot import ARM_JOINTS, Robot
-from .closed_loop import ClosedLoop, LoopSample
+from .closed_loop import ClosedLoop, HeldCommand, LoopSample
+from .conditions import Sensors, controller_model, plant_model, yaw_disturbance
 from .gain_design import design_gains
+from .piecewise import run_discrete
 from .run import CSV_COLUMNS, JointPair, Run, uniform_times
 from .schema import Scenario
 
@@ -36,7 +38,9 @@ class PointingSimulation:
 
     Raises:
         ScenarioError: If the initial tilt is outside the joint limits, or
-            the target lies on the pan axis or out of the tilt range at t = 0.
+            the target lies on the pan axis at t = 0. A target out of the
+            tilt range is no error: the desired tilt is clamped to it and
+            the run reports the time out of reach.
     """
 
     def __init__(self, robot: Robot, scenario: Scenario) -> None:
@@ -45,8 +49,14 @@ class PointingSimulation:
         params = robot.parameters
         self.platform = scenario.platform_trajectory(params)
         self.pointing = PointingIK(scenario.target.position, params.pivot_height)
-        self.plant = PrescribedPlatformPlant(robot.model)
-        self.controller_dynamics = arm_dynamics(robot, scenario.arm.controller_model)
+        self.plant = plant_model(robot, scenario.model_error)
+        self.controller_dynamics = controller_model(
+            robot, scenario.arm.controller_model, scenario.model_error
+        )
+        efforts = (robot.arm_limits["pan"].effort, robot.arm_limits["tilt"].effort)
+        urdf = scenario.actuators.limits == "urdf"
+        self.torque_limits = efforts if urdf else None
+        self.disturbance = yaw_disturbance(scenario.disturbance)
         tilt0 = scenario.arm.initial_position[1]
         limits = robot.arm_limits["tilt"]
         if not limits.lower <= tilt0 <= limits.upper:
@@ -57,10 +67,9 @@ class PointingSimulation:
             )
         self.tilt_limits = (limits.lower, limits.upper)
         try:
-            reference = self.pointing.reference(self.platform.state(0.0))
+            self.pointing.reference(self.platform.state(0.0))
         except PointingSingularityError as exc:
             raise self._singular(exc, "at t = 0 s") from None
-        self._check_reachable(np.zeros(1), np.array([reference.tilt]))
 
     def _singular(self, exc: PointingSingularityError, when: str) -> ScenarioError:
         return ScenarioError(
@@ -82,41 +91,65 @@ class PointingSimulation:
         Raises:
             InvalidInputError: For an unknown gain set, naming the valid ones.
             ScenarioError: If the pan axis passes through the target during
-                the run (pan undefined), or the desired tilt leaves the URDF's
-                tilt limits.
+                the run (pan undefined).
         """
         if name not in GAIN_SETS:
             raise InvalidInputError("gains", name, f"one of {GAIN_SETS}")
         sc = self.scenario
         schedule = design_gains(sc, name)
+        law = controller_for_law(sc.controller.law, self.controller_dynamics, schedule)
         loop = ClosedLoop(
             self.platform,
             self.pointing,
-            ComputedTorqueController(self.controller_dynamics, schedule),
+            law,
             self.plant,
+            self.tilt_limits,
+            self.torque_limits,
+            self.disturbance,
         )
         duration = sc.simulation.duration
         x0 = [*sc.arm.initial_position, *sc.arm.initial_velocity]
+        rate = sc.controller.rate
         start = time.perf_counter()
+        held: Callable[[float], HeldCommand | None] = _no_hold
         try:
-            solution = solve_ivp(
-                loop.rhs,
-                (0.0, duration),
-                x0,
-                method="RK45",
-                rtol=sc.simulation.rtol,
-                atol=sc.simulation.atol,
-                dense_output=True,
-            )
+            if rate > 0.0:
+                ticks = math.ceil(sc.controller.latency * rate - 1e-9)
+                discrete = DiscreteController(
+                    self.pointing, law, self.tilt_limits, ticks
+                )
+                dense = run_discrete(
+                    loop,
+                    discrete,
+                    Sensors(sc.sensors),
+                    rate,
+                    duration,
+                    x0,
+                    sc.simulation.rtol,
+                    sc.simulation.atol,
+                )
+                held, nfev = dense.held_at, dense.rhs_evaluations
+            else:
+                solution = solve_ivp(
+                    loop.rhs,
+                    (0.0, duration),
+                    x0,
+                    method="RK45",
+                    rtol=sc.simulation.rtol,
+                    atol=sc.simulation.atol,
+                    dense_output=True,
+                )
+                if not solution.success:
+                    raise RuntimeError(
+                        f"integration failed ({name}): {solution.message}"
+                    )
+                dense, nfev = solution.sol, int(solution.nfev)
         except PointingSingularityError as exc:
             raise self._singular(exc, f"at t = {loop.last_time:.6g} s") from None
         wall_time = time.perf_counter() - start
-        if not solution.success:
-            raise RuntimeError(f"integration failed ({name}): {solution.message}")
-        dense = solution.sol
         times = uniform_times(duration, sc.simulation.output_rate)
         states = dense(times)
-        rows = [loop.sample(t, *states[:, k]) for k, t in enumerate(times)]
+        rows = [_sample(loop, t, states[:, k], held(t)) for k, t in enumerate(times)]
         table = np.array(rows, dtype=float)
         columns = {name: table[:, k] for k, name in enumerate(LoopSample._fields)}
         columns.update(
@@ -129,14 +162,19 @@ class PointingSimulation:
         # The desired pan on the actual pan's turn (the IK gives (-pi, pi]).
         turns = np.round((columns["pan"] - columns["pan_des"]) / (2.0 * math.pi))
         columns["pan_des"] = columns["pan_des"] + 2.0 * math.pi * turns
-        at_tf = loop.sample(sc.gains.horizon, *dense(sc.gains.horizon))
+        tf = sc.gains.horizon
+        at_tf = _sample(loop, tf, dense(tf), held(tf))
+        lower, upper = self.tilt_limits
+        unreachable = [
+            not lower <= self.pointing.reference(self.platform.state(t)).tilt <= upper
+            for t in times
+        ]
 
         def configuration(t: float) -> np.ndarray:
             p = self.platform.state(t)
             pan, tilt, _, _ = dense(t)
             return np.array([p.x, p.y, p.heading, pan, tilt])
 
-        self._check_reachable(times, columns["tilt_des"])
         return Run(
             name=name,
             schedule=schedule,
@@ -144,25 +182,25 @@ class PointingSimulation:
             horizon=sc.gains.horizon,
             error_at_tf=JointPair(float(at_tf.pan_error), float(at_tf.tilt_error)),
             e_max=JointPair(sc.gains.pan.e_max, sc.gains.tilt.e_max),
-            rhs_evaluations=int(solution.nfev),
+            rhs_evaluations=nfev,
             wall_time_s=wall_time,
             configuration=configuration,
             limits={j: self.robot.arm_limits[j] for j in ARM_JOINTS},
+            torque_limited=self.torque_limits is not None,
+            unreachable_time=sum(unreachable) / sc.simulation.output_rate,
         )
 
-    def _check_reachable(self, times: np.ndarray, tilt_des: np.ndarray) -> None:
-        """The desired tilt must stay within the URDF's tilt limits."""
-        lower, upper = self.tilt_limits
-        outside = (tilt_des < lower) | (tilt_des > upper)
-        if outside.any():
-            k = int(np.argmax(outside))
-            raise ScenarioError(
-                "target.position",
-                list(self.pointing.target_in_world),
-                f"a target the arm can point at: tilt within [{lower:g}, {upper:g}] "
-                "rad (URDF limits)",
-                f"the desired tilt is {tilt_des[k]:.4g} rad at t = {times[k]:.4g} s",
-            )
+
+def _sample(
+    loop: ClosedLoop, t: float, state: np.ndarray, held: HeldCommand | None
+) -> LoopSample:
+    pan, tilt, pan_rate, tilt_rate = state.tolist()
+    return loop.sample(t, pan, tilt, pan_rate, tilt_rate, held)
+
+
+def _no_hold(t: float) -> None:
+    """Continuous control: nothing is held."""
+    return None
 
 
 def simulate(

@@ -55,3 +55,29 @@ def test_default_run_keeps_the_numbers_from_before(paper_run):
     summary = paper_run.summary()
     for name, value in BEFORE.items():
         assert summary[name] == value, name
+
+
+def test_unreachable_target_is_clamped_and_timed(robot):
+    """Target on the ground beside the start: out of the tilt range for a while.
+
+    Independent: the elevation atan2(-h, rho) of the target seen from the
+    pivot, from the logged platform position, against the URDF lower limit.
+    """
+    target = (0.3, 0.3, 0.0)
+    scenario = mp.load_scenario(
+        {"target": {"position": list(target)}, "simulation": {"duration": 4.0}}
+    )
+    run = mp.simulate(robot, scenario)
+    c = run.columns
+    h = robot.parameters.pivot_height
+    lower = robot.arm_limits["tilt"].lower
+    rho = np.hypot(target[0] - c["x"], target[1] - c["y"])
+    elevation = np.arctan2(target[2] - h, rho)
+    outside = elevation < lower
+    assert outside.sum() > 10
+    expected = outside.sum() / scenario.simulation.output_rate
+    assert run.summary()["unreachable_time"] == pytest.approx(expected, abs=1e-12)
+    np.testing.assert_array_equal(c["tilt_des"][outside], lower)
+    np.testing.assert_allclose(c["tilt_des"][~outside], elevation[~outside], atol=1e-12)
+    # The arm is held at the limit (within the tracking error) meanwhile.
+    assert np.min(c["tilt"]) > lower - 0.02

@@ -214,11 +214,14 @@ def test_pan_turns_the_short_way_round(robot):
     assert abs(mp.wrap_angle(pan[-1] - azimuth)) < 1e-6  # and on target
 
 
-def test_unreachable_tilt_is_a_scenario_error(robot):
-    """A target below the tilt range (through the platform) is refused."""
-    scenario = resolve_scenario({"target": {"position": [0.3, 0.0, 0.0]}})
-    with pytest.raises(mp.ScenarioError, match=r"target.position.*tilt within"):
-        PointingSimulation(robot, scenario)
+def test_unreachable_tilt_is_clamped_not_refused(robot):
+    """A target below the tilt range runs (issue 11); the time is reported.
+
+    tests/simulation/test_conditions.py checks the clamp and the time.
+    """
+    scenario = resolve_scenario({"target": {"position": [0.3, 0.3, 0.0]}})
+    run = PointingSimulation(robot, scenario).run("optimal")
+    assert run.summary()["unreachable_time"] > 0.0
 
 
 def test_torques_are_reported_against_the_urdf_effort_limits(robot, paper):

@@ -1,0 +1,125 @@
+"""Real-world conditions from the scenario: sensors, disturbance, models.
+
+Each builder returns what the closed loop needs, or None for the paper's
+ideal case, so that the ideal run takes exactly the paper's path.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..control import ArmMeasurement
+from ..dynamics import (
+    ArmDynamics,
+    PinocchioArmDynamics,
+    PrescribedPlatformPlant,
+    arm_dynamics,
+    scaled_arm_model,
+    with_payload,
+)
+from ..motion import PlatformState
+from ..robot import Robot
+from .closed_loop import Disturbance
+from .conditions_schema import DisturbanceConfig, ModelErrorConfig, SensorsConfig
+
+__all__ = ["Sensors", "controller_model", "plant_model", "yaw_disturbance"]
+
+
+class Sensors:
+    """What the controller sees: quantised, noisy angles, rates, odometry.
+
+    The plant's state is never changed; only the returned copies are. Draws
+    come from one generator seeded once, eight normals per tick in a fixed
+    order (pan, tilt, pan rate, tilt rate, speed, yaw rate, acceleration,
+    yaw acceleration), so the same seed gives the same run bit for bit.
+
+    Args:
+        config: ``[sensors]``.
+    """
+
+    def __init__(self, config: SensorsConfig) -> None:
+        self.config = config
+        self.step = math.tau / config.encoder_counts if config.encoder_counts else 0.0
+        self.noisy = any((config.angle_noise, config.rate_noise, config.platform_noise))
+        self.rng = np.random.default_rng(config.seed)
+        self._draw = np.zeros(8)
+
+    @property
+    def ideal(self) -> bool:
+        """Whether the controller sees the exact state."""
+        return self.step == 0.0 and not self.noisy
+
+    def measure(
+        self, pan: float, tilt: float, pan_rate: float, tilt_rate: float
+    ) -> ArmMeasurement:
+        """The arm's measurement at one tick (draws this tick's noise)."""
+        if self.noisy:
+            self._draw = self.rng.standard_normal(8)
+        if self.step:
+            pan = round(pan / self.step) * self.step
+            tilt = round(tilt / self.step) * self.step
+        if not self.noisy:
+            return ArmMeasurement(pan, tilt, pan_rate, tilt_rate)
+        n = self._draw
+        angle, rate = self.config.angle_noise, self.config.rate_noise
+        return ArmMeasurement(
+            pan + angle * n[0],
+            tilt + angle * n[1],
+            pan_rate + rate * n[2],
+            tilt_rate + rate * n[3],
+        )
+
+    def platform(self, state: PlatformState) -> PlatformState:
+        """The odometry the feedforward uses (relative noise, this tick's)."""
+        sigma = self.config.platform_noise
+        if sigma == 0.0:
+            return state
+        n = self._draw
+        return state._replace(
+            speed=state.speed * (1.0 + sigma * n[4]),
+            yaw_rate=state.yaw_rate * (1.0 + sigma * n[5]),
+            acceleration=state.acceleration * (1.0 + sigma * n[6]),
+            yaw_acceleration=state.yaw_acceleration * (1.0 + sigma * n[7]),
+        )
+
+
+def yaw_disturbance(config: DisturbanceConfig) -> Disturbance | None:
+    """Heading offset ``A / w^2 (1 - cos w t)``, its rate and acceleration.
+
+    The yaw acceleration is ``A cos(w t)`` with ``w = 2 pi f``: it starts
+    from rest and the heading offset stays within ``[0, 2 A / w^2]``.
+    """
+    amplitude = config.yaw_acceleration
+    if amplitude == 0.0:
+        return None
+    omega = math.tau * config.yaw_frequency
+
+    def disturbance(t: float) -> tuple[float, float, float]:
+        c, s = math.cos(omega * t), math.sin(omega * t)
+        return (
+            amplitude / (omega * omega) * (1.0 - c),
+            amplitude / omega * s,
+            amplitude * c,
+        )
+
+    return disturbance
+
+
+def controller_model(robot: Robot, method: str, error: ModelErrorConfig) -> ArmDynamics:
+    """The controller's M_M, h_M: the URDF's, or a scaled copy (Pinocchio)."""
+    if all(s == 1.0 for s in (*error.mass_scale, *error.inertia_scale)):
+        return arm_dynamics(robot, method)
+    return PinocchioArmDynamics(
+        scaled_arm_model(robot.model, error.mass_scale, error.inertia_scale)
+    )
+
+
+def plant_model(robot: Robot, error: ModelErrorConfig) -> PrescribedPlatformPlant:
+    """The plant: the URDF truth, plus the payload if there is one."""
+    if error.payload_mass == 0.0:
+        return PrescribedPlatformPlant(robot.model)
+    return PrescribedPlatformPlant(
+        with_payload(robot.model, error.payload_mass, error.payload_distance)
+    )

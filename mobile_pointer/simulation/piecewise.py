@@ -1,0 +1,121 @@
+"""Discrete control: the plant integrated piecewise between controller ticks.
+
+At each tick ``t_k = k / rate`` the sensors measure the true state, the
+:class:`~mobile_pointer.control.discrete.DiscreteController` returns the
+torque, which (saturated if limited) is held until the next tick. Each
+interval ``[t_k, t_k+1]`` is one Dormand-Prince integration with that
+constant torque, so the integrator never steps across a torque jump: the
+result is the held-torque solution to the tolerances, and reproducible.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from ..control import DiscreteController
+from .closed_loop import ClosedLoop, HeldCommand, saturate
+from .conditions import Sensors
+from .run import uniform_times
+
+__all__ = ["DiscreteTrajectory", "run_discrete"]
+
+
+class DiscreteTrajectory:
+    """The piecewise solution: state and held command at any time.
+
+    Attributes:
+        ticks: Controller tick times [s].
+        held: The command held from each tick on.
+        rhs_evaluations: Right-hand-side evaluations, all intervals.
+    """
+
+    def __init__(self, ticks: np.ndarray) -> None:
+        self.ticks = ticks
+        self.held: list[HeldCommand] = []
+        self._segments: list[Any] = []
+        self.rhs_evaluations = 0
+
+    def _index(self, t: float) -> int:
+        return int(np.searchsorted(self.ticks, t, side="right")) - 1
+
+    def state(self, t: float) -> np.ndarray:
+        """``(pan, tilt, pan_rate, tilt_rate)`` at time t [s]."""
+        k = min(max(self._index(t), 0), len(self._segments) - 1)
+        return self._segments[k](t)
+
+    def held_at(self, t: float) -> HeldCommand:
+        """The command in force at time t [s] (the last tick's at or before)."""
+        return self.held[min(max(self._index(t), 0), len(self.held) - 1)]
+
+    def __call__(self, t: float | np.ndarray) -> np.ndarray:
+        """States at one time (shape (4,)) or many (shape (4, n))."""
+        if np.ndim(t) == 0:
+            return self.state(float(t))
+        return np.array([self.state(float(s)) for s in t]).T  # type: ignore[union-attr]
+
+
+def run_discrete(
+    loop: ClosedLoop,
+    controller: DiscreteController,
+    sensors: Sensors,
+    rate: float,
+    duration: float,
+    x0: list[float],
+    rtol: float,
+    atol: float,
+) -> DiscreteTrajectory:
+    """Integrate the loop with the controller running at ``rate`` [Hz].
+
+    Args:
+        loop: The closed loop (its plant, platform and limits are used).
+        controller: The discrete controller (its buffer is reset first).
+        sensors: What the controller sees.
+        rate: Controller rate [Hz].
+        duration: Simulated time [s].
+        x0: Initial ``(pan, tilt, pan_rate, tilt_rate)``.
+        rtol: Dormand-Prince relative tolerance.
+        atol: Absolute tolerance.
+
+    Returns:
+        The piecewise trajectory.
+    """
+    ticks = uniform_times(duration, rate)
+    out = DiscreteTrajectory(ticks)
+    controller.reset()
+    state = np.array(x0, dtype=float)
+    limits = loop.torque_limits
+    for k, t0 in enumerate(ticks):
+        loop.last_time = float(t0)
+        measured = sensors.measure(*state.tolist())
+        seen = sensors.platform(loop.platform.state(float(t0)))
+        command = controller.step(float(t0), measured, seen)
+        out.held.append(
+            HeldCommand(command.tau_pan, command.tau_tilt, measured.pan, measured.tilt)
+        )
+        t1 = float(ticks[k + 1]) if k + 1 < len(ticks) else duration
+        if t1 <= t0 and out._segments:
+            break
+        t1 = max(t1, math.nextafter(float(t0), math.inf))
+        torque = (command.tau_pan, command.tau_tilt)
+        if limits is not None:
+            torque = saturate(*torque, limits)
+        solution = solve_ivp(
+            loop.plant_rhs,
+            (float(t0), t1),
+            state,
+            method="RK45",
+            rtol=rtol,
+            atol=atol,
+            dense_output=True,
+            args=(torque,),
+        )
+        if not solution.success:
+            raise RuntimeError(f"integration failed: {solution.message}")
+        out._segments.append(solution.sol)
+        out.rhs_evaluations += int(solution.nfev)
+        state = solution.y[:, -1]
+    return out
