@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import sys
 from pathlib import Path
 
@@ -9,6 +10,7 @@ import numpy as np
 import pytest
 
 import mobile_pointer as mp
+from mobile_pointer.errors import ScenarioError
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -81,3 +83,88 @@ def test_unreachable_target_is_clamped_and_timed(robot):
     np.testing.assert_allclose(c["tilt_des"][~outside], elevation[~outside], atol=1e-12)
     # The arm is held at the limit (within the tracking error) meanwhile.
     assert np.min(c["tilt"]) > lower - 0.02
+
+
+# ---- every new key: bad values give exit 2, name the key and the range ----
+
+BAD_VALUES = {
+    "actuators.limits": ["x", 1, "nan"],
+    "controller.law": ["lqr", 2.0],
+    "controller.rate": ["fast", math.nan, math.inf, 5.0, -1.0, 1e6],
+    "controller.latency": ["x", math.nan, math.inf, -0.1, 2.0],
+    "sensors.seed": [1.5, "x", -1, math.nan, 10**10],
+    "sensors.encoder_counts": [1024.0, "x", 8, -4, 2**31, math.inf],
+    "sensors.angle_noise": ["x", math.nan, math.inf, -1e-3, 2.0],
+    "sensors.rate_noise": ["x", math.nan, math.inf, -1e-3, 20.0],
+    "sensors.platform_noise": ["x", math.nan, math.inf, -0.1, 1.5],
+    "model_error.mass_scale": [1.0, [1.0], [1.0, math.nan], [1.0, 0.0], [20.0, 1]],
+    "model_error.inertia_scale": ["x", [1.0, math.inf], [0.01, 1.0]],
+    "model_error.payload_mass": ["x", math.nan, math.inf, -1.0, 50.0],
+    "model_error.payload_distance": ["x", math.nan, -0.1, 3.0],
+    "disturbance.yaw_acceleration": ["x", math.nan, math.inf, -1.0, 1e3],
+    "disturbance.yaw_frequency": ["x", math.nan, math.inf, -1.0, 1e3],
+}
+
+
+def _nested(dotted, value):
+    section, name = dotted.split(".")
+    return {section: {name: value}}
+
+
+@pytest.mark.parametrize("dotted", sorted(BAD_VALUES))
+def test_every_bad_value_names_the_key_and_its_range(dotted):
+    section, name = dotted.split(".")
+    spec = dataclasses_field(section, name).metadata["spec"]
+    for value in BAD_VALUES[dotted]:
+        with pytest.raises(ScenarioError) as caught:
+            mp.load_scenario(_nested(dotted, value))
+        text = str(caught.value)
+        assert dotted in text, (value, text)
+        assert spec.describe() in text, (value, text)
+
+
+def dataclasses_field(section, name):
+    import dataclasses
+
+    section_type = type(getattr(mp.Scenario(), section))
+    return {f.name: f for f in dataclasses.fields(section_type)}[name]
+
+
+@pytest.mark.parametrize("section", SECTIONS)
+def test_unknown_key_in_each_section_is_refused(section):
+    with pytest.raises(ScenarioError, match=rf"{section}\.bogus.*valid here"):
+        mp.load_scenario({section: {"bogus": 1}})
+
+
+@pytest.mark.parametrize(
+    ("data", "named"),
+    [
+        ({"controller": {"latency": 0.01}}, "controller.latency"),
+        ({"sensors": {"angle_noise": 1e-3}}, "sensors.angle_noise"),
+        ({"sensors": {"encoder_counts": 4096}}, "sensors.encoder_counts"),
+        ({"disturbance": {"yaw_acceleration": 1.0}}, "disturbance.yaw_frequency"),
+        (
+            {
+                "arm": {"controller_model": "analytic"},
+                "model_error": {"mass_scale": [1.0, 1.1]},
+            },
+            "arm.controller_model",
+        ),
+    ],
+)
+def test_keys_that_need_another_key(data, named):
+    with pytest.raises(ScenarioError, match=named):
+        mp.load_scenario(data)
+
+
+def test_cli_bad_condition_is_exit_2_and_writes_nothing(tmp_path, capsys):
+    from mobile_pointer.cli import main
+
+    config = tmp_path / "bad.toml"
+    config.write_text("[controller]\nrate = nan\n")
+    out = tmp_path / "out"
+    code = main(["simulate", "--config", str(config), "--out", str(out)])
+    err = capsys.readouterr().err
+    assert code == 2
+    assert "controller.rate" in err and "0 or in [10, 100000] Hz" in err
+    assert not out.exists()
