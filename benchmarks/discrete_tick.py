@@ -10,7 +10,11 @@ from __future__ import annotations
 import timeit
 
 import mobile_pointer as mp
-from mobile_pointer.control import ArmMeasurement, DiscreteController, controller_for_law
+from mobile_pointer.control import (
+    ArmMeasurement,
+    DiscreteController,
+    controller_for_law,
+)
 from mobile_pointer.simulation import PointingSimulation, design_gains
 
 
