@@ -112,6 +112,7 @@ def run_discrete(
             atol=atol,
             dense_output=True,
             args=(torque,),
+            first_step=t1 - float(t0),
         )
         if not solution.success:
             raise RuntimeError(f"integration failed: {solution.message}")
