@@ -93,6 +93,7 @@ def _per_joint(
     band: Mapping[str, float] | None = None,
     log: bool = False,
     desired: bool = False,
+    extra: Callable[[Any, Run, str, str], None] | None = None,
 ) -> None:
     fig, axes = _figure(2, figsize=(7.5, 6.0), sharex=True)
     for ax, joint in zip(axes, ARM_JOINTS, strict=True):
@@ -107,6 +108,8 @@ def _per_joint(
                 lw=1.5,
                 label=_LABEL[name],
             )
+            if extra is not None:
+                extra(ax, run, joint, color)
         if desired:
             first = next(iter(runs.values()))
             ax.plot(
@@ -137,6 +140,41 @@ def _per_joint(
     axes[-1].set_xlabel("t [s]")
     fig.tight_layout()
     fig.savefig(out, dpi=110)
+
+
+def _applied_torque(ax: Any, run: Run, joint: str, color: str) -> None:
+    """With saturating actuators: the applied torque and the limits."""
+    if not run.torque_limited:
+        return
+    c = run.columns
+    ax.plot(
+        c["t"],
+        c[f"tau_{joint}_applied"],
+        color=color,
+        lw=0.8,
+        alpha=0.6,
+        label=f"{_LABEL[run.name]}: applied",
+    )
+    effort = run.limits[joint].effort
+    if any(line.get_label().startswith("limit") for line in ax.lines):
+        return  # drawn for an earlier run
+    for sign in (1.0, -1.0):
+        ax.axhline(sign * effort, color="0.3", lw=0.8, ls=":")
+    ax.plot([], [], color="0.3", lw=0.8, ls=":", label=f"limit ±{effort:g} N m")
+
+
+def _noise_floor(ax: Any, run: Run, joint: str, color: str) -> None:
+    """With imperfect sensors: std of measured minus true angle."""
+    c = run.columns
+    floor = float(np.std(c[f"{joint}_measured"] - c[joint]))
+    if floor > 0.0:
+        ax.axhline(
+            floor,
+            color=color,
+            lw=1.0,
+            ls=(0, (1, 2)),
+            label=f"{_LABEL[run.name]}: sensor noise floor {floor:.2g} rad",
+        )
 
 
 def save_figures(
@@ -174,6 +212,7 @@ def save_figures(
         "torque [N m]",
         lambda r, j: r.columns[f"tau_{j}"],
         horizon,
+        extra=_applied_torque,
     )
     _per_joint(
         runs,
@@ -184,5 +223,6 @@ def save_figures(
         horizon,
         band=first.e_max._asdict(),
         log=True,
+        extra=_noise_floor,
     )
     return paths
