@@ -71,7 +71,7 @@ class ControllerConfig:
     law: str = key("computed_torque", Choice(CONTROL_LAWS), "control law")
     rate: float = key(
         0.0,
-        Real(Bound(10.0, 100_000.0, "Hz", zero=True)),
+        Real(Bound(1.0, 100_000.0, "Hz", zero=True)),
         "controller rate [Hz]; 0 = continuous",
     )
     latency: float = key(

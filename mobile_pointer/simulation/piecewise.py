@@ -17,11 +17,20 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from ..control import DiscreteController
+from ..errors import ScenarioError
 from .closed_loop import ClosedLoop, HeldCommand, saturate
 from .conditions import Sensors
 from .run import uniform_times
 
-__all__ = ["DiscreteTrajectory", "run_discrete"]
+__all__ = ["DIVERGED_RATE", "DiscreteTrajectory", "UnstableLoopError", "run_discrete"]
+
+#: Arm rate [rad/s] (100 times the URDF's velocity limit) beyond which the
+#: discrete loop is taken to be unstable and the run stops.
+DIVERGED_RATE = 1000.0
+
+
+class UnstableLoopError(ScenarioError):
+    """The controller's rate and latency make the closed loop unstable."""
 
 
 class DiscreteTrajectory:
@@ -82,6 +91,9 @@ def run_discrete(
 
     Returns:
         The piecewise trajectory.
+
+    Raises:
+        UnstableLoopError: If an arm rate passes ``DIVERGED_RATE``.
     """
     ticks = uniform_times(duration, rate)
     out = DiscreteTrajectory(ticks)
@@ -119,4 +131,12 @@ def run_discrete(
         out._segments.append(solution.sol)
         out.rhs_evaluations += int(solution.nfev)
         state = solution.y[:, -1]
+        if not np.all(np.abs(state[2:]) < DIVERGED_RATE):
+            raise UnstableLoopError(
+                "controller.rate",
+                rate,
+                "a rate (and latency) at which the closed loop is stable",
+                f"the arm's rate passed {DIVERGED_RATE:g} rad/s at t = {t1:.4g} s "
+                f"(latency {controller.latency_ticks} ticks)",
+            )
     return out

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 
@@ -194,3 +196,44 @@ def test_platform_feedforward_ablation_is_explained_by_the_coupling(robot):
             np.abs(estimate[after, k])
         )
         assert 0.8 < ratio < 1.25, (joint, ratio)  # measured 0.93 on both
+
+
+def _critical_rate(kp, kv):
+    """Lowest stable rate of e'' = u with u = -kp e - kv e' held (ZOH).
+
+    Exact discretisation: x+ = (I + T [[0, 1], [0, 0]]) x + [T^2/2, T] u;
+    stable while both eigenvalues are inside the unit circle. Bisection.
+    """
+
+    def radius(rate):
+        t = 1.0 / rate
+        a = np.array([[1.0, t], [0.0, 1.0]]) - np.outer([t * t / 2, t], [kp, kv])
+        return max(abs(np.linalg.eigvals(a)))
+
+    low, high = 0.5, 1000.0
+    for _ in range(60):
+        mid = math.sqrt(low * high)
+        low, high = (low, mid) if radius(mid) < 1.0 else (mid, high)
+    return high
+
+
+def test_stability_limit_of_the_rate_is_the_sampled_pd_one(robot):
+    """Computed torque makes each joint e'' = v; with v held, the loop is a
+    sampled PD on a double integrator, whose stability limit (7.68 Hz with
+    the optimal pan gains) the simulation reproduces within 20 %."""
+    from mobile_pointer.simulation.piecewise import UnstableLoopError
+
+    scenario = mp.load_scenario({"simulation": {"duration": 4.0}})
+    gains = design_gains(scenario, "optimal").at(0.0)
+    critical = max(
+        _critical_rate(gains.kp_pan, gains.kv_pan),
+        _critical_rate(gains.kp_tilt, gains.kv_tilt),
+    )
+    data = {"simulation": {"duration": 4.0}}
+    mp.simulate(
+        robot, mp.load_scenario({**data, "controller": {"rate": 1.2 * critical}})
+    )
+    with pytest.raises(UnstableLoopError, match="controller.rate"):
+        mp.simulate(
+            robot, mp.load_scenario({**data, "controller": {"rate": 0.8 * critical}})
+        )

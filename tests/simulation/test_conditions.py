@@ -90,7 +90,7 @@ def test_unreachable_target_is_clamped_and_timed(robot):
 BAD_VALUES = {
     "actuators.limits": ["x", 1, "nan"],
     "controller.law": ["lqr", 2.0],
-    "controller.rate": ["fast", math.nan, math.inf, 5.0, -1.0, 1e6],
+    "controller.rate": ["fast", math.nan, math.inf, 0.5, -1.0, 1e6],
     "controller.latency": ["x", math.nan, math.inf, -0.1, 2.0],
     "sensors.seed": [1.5, "x", -1, math.nan, 10**10],
     "sensors.encoder_counts": [1024.0, "x", 8, -4, 2**31, math.inf],
@@ -166,5 +166,5 @@ def test_cli_bad_condition_is_exit_2_and_writes_nothing(tmp_path, capsys):
     code = main(["simulate", "--config", str(config), "--out", str(out)])
     err = capsys.readouterr().err
     assert code == 2
-    assert "controller.rate" in err and "0 or in [10, 100000] Hz" in err
+    assert "controller.rate" in err and "0 or in [1, 100000] Hz" in err
     assert not out.exists()
