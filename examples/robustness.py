@@ -158,10 +158,16 @@ def rate_and_latency(out: Path) -> None:
     fig = Figure(figsize=(6.0, 4.0))
     ax = fig.subplots()
     stable = [r for r in rates if errors[r] is not None]
-    ax.loglog(stable, [late_error(errors[r]) for r in stable], "o-", label="optimal")
+    ax.loglog(stable, [late_error(errors[r]) for r in stable], "o-", label="after t_f")
+    ax.loglog(
+        stable,
+        [steady_error(errors[r]) for r in stable],
+        "s--",
+        label="from t_f + 1 s",
+    )
     ax.axhline(0.005, color="tab:purple", lw=1, label="e_max 0.005 rad")
     ax.set_xlabel("controller rate [Hz]")
-    ax.set_ylabel("max |error| after t_f [rad]")
+    ax.set_ylabel("max |error|, optimal gains [rad]")
     ax.grid(alpha=0.3, which="both")
     ax.legend()
     fig.tight_layout()

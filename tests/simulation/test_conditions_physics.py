@@ -169,3 +169,21 @@ def test_yaw_disturbance_error_follows_the_linear_error_equation(robot):
     logged = run.columns["pan_error"]
     assert np.max(np.abs(logged)) > 1e-3  # the disturbance is seen
     assert np.max(np.abs(logged - linear)) < 1e-3 * np.max(np.abs(linear))
+
+
+def test_payload_tilt_offset_is_the_uncancelled_gravity_over_the_stiffness(robot):
+    """Settled error = m g d cos(tilt) / (M_22 K_p), M_22 from the URDF (Eq. 16)."""
+    mass, distance = 0.25, 0.30
+    run = mp.simulate(
+        robot,
+        mp.load_scenario(
+            {"model_error": {"payload_mass": mass, "payload_distance": distance}}
+        ),
+    )
+    p, c = robot.parameters, run.columns
+    m22 = p.arm_transverse_inertia + p.arm_mass * p.arm_com_distance**2
+    kp = run.schedule.at(0.0).kp_tilt
+    late = c["t"] >= 3.0
+    tilt = c["tilt"][late]
+    expected = mass * p.gravity * distance * np.cos(tilt) / (m22 * kp)
+    np.testing.assert_allclose(-c["tilt_error"][late], expected, rtol=0.03)
