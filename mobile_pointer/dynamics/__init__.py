@@ -7,6 +7,7 @@ from .arm import (
     PinocchioArmDynamics,
     arm_dynamics,
 )
+from .model_error import scaled_arm_model, with_payload
 from .plant import PrescribedPlatformPlant
 from .reactions import PlatformReactions, platform_reactions
 from .terms import ArmMatrices, ArmTerms, hand_derived_terms
@@ -23,4 +24,6 @@ __all__ = [
     "arm_dynamics",
     "hand_derived_terms",
     "platform_reactions",
+    "scaled_arm_model",
+    "with_payload",
 ]

@@ -18,6 +18,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import InvalidInputError, ScenarioError, ScenarioFileError
+from .conditions_schema import check_conditions
 from .fields import Spec
 from .schema import MAX_FRAMES, MAX_SAMPLES, MAX_SCENARIO_BYTES, Scenario
 
@@ -128,6 +129,13 @@ def _motion_checks(scenario: Scenario) -> None:
 
 def _cross_checks(scenario: Scenario) -> None:
     """Checks that involve several keys."""
+    check_conditions(
+        scenario.controller,
+        scenario.sensors,
+        scenario.model_error,
+        scenario.disturbance,
+        scenario.arm.controller_model,
+    )
     _motion_checks(scenario)
     duration = scenario.simulation.duration
     if scenario.gains.horizon > duration:

@@ -17,6 +17,13 @@ from typing import Any, Protocol
 from ..control import GAIN_SETS
 from ..dynamics import DYNAMICS_METHODS
 from ..motion import MAX_TIME, PlatformTrajectory, TargetTrajectory
+from .conditions_schema import (
+    ActuatorsConfig,
+    ControllerConfig,
+    DisturbanceConfig,
+    ModelErrorConfig,
+    SensorsConfig,
+)
 from .fields import Bound, Choice, Real, Reals, key
 from .motion_schema import PlatformConfig, RobotConfig, TargetConfig
 
@@ -162,6 +169,11 @@ class Scenario:
         gains: ``[gains]`` with ``[gains.pan]`` and ``[gains.tilt]``.
         simulation: ``[simulation]``.
         animation: ``[animation]``.
+        actuators: ``[actuators]`` (real-world conditions; defaults: ideal).
+        controller: ``[controller]``.
+        sensors: ``[sensors]``.
+        model_error: ``[model_error]``.
+        disturbance: ``[disturbance]``.
         source: The file it was read from, or None (not a key).
     """
 
@@ -172,6 +184,11 @@ class Scenario:
     gains: GainsConfig = field(default_factory=GainsConfig)
     simulation: SimulationConfig = field(default_factory=SimulationConfig)
     animation: AnimationConfig = field(default_factory=AnimationConfig)
+    actuators: ActuatorsConfig = field(default_factory=ActuatorsConfig)
+    controller: ControllerConfig = field(default_factory=ControllerConfig)
+    sensors: SensorsConfig = field(default_factory=SensorsConfig)
+    model_error: ModelErrorConfig = field(default_factory=ModelErrorConfig)
+    disturbance: DisturbanceConfig = field(default_factory=DisturbanceConfig)
     source: str | None = field(default=None, compare=False)
 
     def gain_sets(self) -> tuple[str, ...]:

@@ -133,11 +133,14 @@ def _per_joint(
     horizon: float,
     band: Mapping[str, float] | None = None,
     desired: bool = False,
+    noise_floor: bool = False,
 ) -> Any:
     fig, axes = _figure(2, figsize=(7.5, 6.0), sharex=True)
     for ax, joint in zip(axes[:, 0], ARM_JOINTS, strict=True):
         ax.set_label(joint)
         _curves(ax, runs, joint, series)
+        if noise_floor:
+            _noise_floors(ax, runs, joint)
         if desired:
             first = next(iter(runs.values()))
             ax.plot(
@@ -163,6 +166,40 @@ def _per_joint(
     return _finish(fig, axes, title)
 
 
+def _applied(
+    ax: Any, runs: Mapping[str, Run], joint: str, until: float | None = None
+) -> None:
+    """With saturating actuators: the torque the plant received, thin."""
+    for name, run in runs.items():
+        if not run.torque_limited:
+            continue
+        t = run.columns["t"]
+        kept = slice(None) if until is None else t <= until
+        ax.plot(
+            t[kept],
+            run.columns[f"tau_{joint}_applied"][kept],
+            color=_STYLE[name][0],
+            lw=0.8,
+            alpha=0.6,
+            label=f"{_LABEL[name]}: applied",
+        )
+
+
+def _noise_floors(ax: Any, runs: Mapping[str, Run], joint: str) -> None:
+    """With imperfect sensors: the std of measured minus true angle."""
+    for name, run in runs.items():
+        c = run.columns
+        floor = float(np.std(c[f"{joint}_measured"] - c[joint]))
+        if floor > 0.0:
+            ax.axhline(
+                floor,
+                color=_STYLE[name][0],
+                lw=1.0,
+                ls=(0, (1, 2)),
+                label=f"{_LABEL[name]}: sensor noise floor {floor:.2g} rad",
+            )
+
+
 def _torque(run: Run, joint: str) -> np.ndarray:
     return run.columns[f"tau_{joint}"]
 
@@ -179,6 +216,8 @@ def _torques(runs: Mapping[str, Run], horizon: float) -> Any:
         early.set_label(f"{joint}, first {EARLY:g} s")
         _curves(whole, runs, joint, _torque)
         _curves(early, runs, joint, _torque, until=EARLY)
+        _applied(whole, runs, joint)
+        _applied(early, runs, joint, until=EARLY)
         low, high = early.dataLim.intervaly
         pad = 0.08 * max(high - low, 1e-3)
         if joint in limits:
@@ -240,8 +279,44 @@ def draw_figures(runs: Mapping[str, Run], target: tuple[float, ...]) -> dict[str
             lambda r, j: np.maximum(np.abs(r.columns[f"{j}_error"]), 1e-16),
             horizon,
             band=first.e_max._asdict(),
+            noise_floor=True,
         ),
     }
+
+
+def _applied_torque(ax: Any, run: Run, joint: str, color: str) -> None:
+    """With saturating actuators: the applied torque and the limits."""
+    if not run.torque_limited:
+        return
+    c = run.columns
+    ax.plot(
+        c["t"],
+        c[f"tau_{joint}_applied"],
+        color=color,
+        lw=0.8,
+        alpha=0.6,
+        label=f"{_LABEL[run.name]}: applied",
+    )
+    effort = run.limits[joint].effort
+    if any(line.get_label().startswith("limit") for line in ax.lines):
+        return  # drawn for an earlier run
+    for sign in (1.0, -1.0):
+        ax.axhline(sign * effort, color="0.3", lw=0.8, ls=":")
+    ax.plot([], [], color="0.3", lw=0.8, ls=":", label=f"limit ±{effort:g} N m")
+
+
+def _noise_floor(ax: Any, run: Run, joint: str, color: str) -> None:
+    """With imperfect sensors: std of measured minus true angle."""
+    c = run.columns
+    floor = float(np.std(c[f"{joint}_measured"] - c[joint]))
+    if floor > 0.0:
+        ax.axhline(
+            floor,
+            color=color,
+            lw=1.0,
+            ls=(0, (1, 2)),
+            label=f"{_LABEL[run.name]}: sensor noise floor {floor:.2g} rad",
+        )
 
 
 def save_figures(
