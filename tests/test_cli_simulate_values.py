@@ -30,7 +30,8 @@ SCENARIO = (
 HEADER = (
     "t x y heading speed yaw_rate pan tilt pan_rate tilt_rate pan_des tilt_des "
     "pan_rate_des tilt_rate_des pan_acc_des tilt_acc_des tau_pan tau_tilt "
-    "pan_error tilt_error pan_acc tilt_acc"
+    "pan_error tilt_error pan_acc tilt_acc pan_measured tilt_measured "
+    "tau_pan_applied tau_tilt_applied"
 ).split()
 # Table 3 (K_p, K_v), as printed.
 TABLE_3 = {
@@ -123,6 +124,23 @@ def test_summary_metrics_follow_from_the_csv(results, name):
         assert s["gains"][j]["kv"] == pytest.approx(kv, rel=1e-8)
     met = all(abs(c[f"{j}_error"][at_tf[0]]) <= 0.005 for j in JOINTS)
     assert s["tolerance_met_at_tf"] is met
+    # The real-world-condition metrics (ideal actuators and sensors here).
+    for j in JOINTS:
+        error = np.abs(c[f"{j}_error"])
+        assert s["applied_peak_torque"][j] == max(abs(c[f"tau_{j}_applied"]))
+        assert c[f"tau_{j}_applied"].tolist() == c[f"tau_{j}"].tolist()
+        assert c[f"{j}_measured"].tolist() == c[j].tolist()
+        assert s["saturated_fraction"][j] == 0.0
+        assert s["rms_error_after_tf"][j] == pytest.approx(
+            math.sqrt(sum(float(e) ** 2 for e in error[after]) / after.sum()),
+            rel=1e-12,
+        )
+        outside = [float(t) for t, e in zip(c["t"], error, strict=True) if e > 0.005]
+        assert s["settling_time"][j] == (outside[-1] if outside else 0.0)
+    assert s["tolerance_met"] is all(
+        max(abs(c[f"{j}_error"][after])) <= 0.005 for j in JOINTS
+    )
+    assert s["unreachable_time"] == 0.0
     assert met is (name == "optimal")  # Riccati misses it on pan (Section 5)
     # The recomputation has power: the pan peak is a negative torque, and the
     # error after t_f is not zero.
