@@ -26,7 +26,7 @@ def tick_us(law_name: str = "computed_torque", number: int = 20000) -> float:
     law = controller_for_law(
         law_name, sim.controller_dynamics, design_gains(scenario, "optimal")
     )
-    controller = DiscreteController(sim.pointing, law, sim.tilt_limits, 2)
+    controller = DiscreteController(sim.pointing, law, sim.limits, 2)
     state = sim.platform.state(4.3)
     measurement = ArmMeasurement(0.3, 0.05, 0.1, 0.01)
 

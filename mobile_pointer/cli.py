@@ -13,6 +13,7 @@ import logging
 import os
 import sys
 from collections.abc import Callable, Sequence
+from pathlib import Path
 from typing import Any
 
 from . import __version__
@@ -29,6 +30,12 @@ __all__ = ["main"]
 
 LOG = logging.getLogger("mobile_pointer")
 EXIT_OK, EXIT_FAILURE, EXIT_BAD_INPUT = 0, 1, 2
+#: Robots known by name; any other ``--robot`` is a config TOML file.
+ROBOTS = ("paper", "tiago", "pr2")
+ROBOT_HELP = (
+    "paper|tiago|pr2|FILE.toml: the robot (default: the scenario's robot.config, "
+    "'paper')"
+)
 
 
 def _integer(low: int, high: int | None = None) -> Callable[[str], int]:
@@ -76,10 +83,22 @@ def _scenario(args: argparse.Namespace, override_gains: bool = True) -> Any:
     return scenario
 
 
-def _cmd_simulate(args: argparse.Namespace) -> int:
-    from pathlib import Path
-
+def _robot(args: argparse.Namespace, scenario: Any) -> Any:
+    """``--robot``, else ``--urdf``, else the scenario's ``robot.config``."""
     from .robot import load_robot
+
+    choice = getattr(args, "robot", None) or getattr(args, "urdf", None)
+    if choice is None:
+        config = scenario.robot.config
+        choice = (
+            config
+            if config in ROBOTS or Path(config).is_absolute()
+            else (str(scenario.base_dir / config))
+        )
+    return load_robot(choice)
+
+
+def _cmd_simulate(args: argparse.Namespace) -> int:
     from .simulation import (
         PointingSimulation,
         check_output_folder,
@@ -93,7 +112,7 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
     check_output_folder(out)
     scenario = _scenario(args)
     require_output_limits(scenario)
-    robot = load_robot(args.urdf)
+    robot = _robot(args, scenario)
     simulation = PointingSimulation(robot, scenario)
     simulation.require_affordable(scenario.gain_sets())
     runs = {}
@@ -134,14 +153,13 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
 
 
 def _cmd_view(args: argparse.Namespace) -> int:
-    from .robot import load_robot
     from .simulation import PointingSimulation, require_output_limits
     from .views.live import live_view
 
     scenario = _scenario(args, override_gains=False)
     require_output_limits(scenario)
     name = args.gains or scenario.animation.gains
-    robot = load_robot(args.urdf)
+    robot = _robot(args, scenario)
     print(f"simulating with the {name} gains ...", file=sys.stderr)
     run = PointingSimulation(robot, scenario).run(name)
     return live_view(
@@ -156,7 +174,9 @@ def _cmd_view(args: argparse.Namespace) -> int:
 def _cmd_gains(args: argparse.Namespace) -> int:
     from .simulation import gain_report
 
-    report = gain_report(_scenario(args))
+    scenario = _scenario(args)
+    report = gain_report(scenario)
+    report["assumptions"]["robot"] = _robot(args, scenario).name
     _emit(report, args.json, lambda: gains_text(report))
     return EXIT_OK
 
@@ -194,6 +214,7 @@ def _parser() -> argparse.ArgumentParser:
     simulate.add_argument(
         "--urdf", default=None, help="URDF file (default: the package's)"
     )
+    simulate.add_argument("--robot", default=None, help=ROBOT_HELP)
     simulate.add_argument(
         "--json", action="store_true", help="print the summary JSON on stdout"
     )
@@ -218,11 +239,13 @@ def _parser() -> argparse.ArgumentParser:
         help="web port (default 7000; the next free one if taken)",
     )
     view.add_argument("--urdf", default=None, help="URDF file (default: the package's)")
+    view.add_argument("--robot", default=None, help=ROBOT_HELP)
     view.set_defaults(handler=_cmd_view)
 
     gains = sub.add_parser("gains", help="Table 3, computed: optimal and Riccati gains")
     gains.add_argument("--config", default=None, help="scenario TOML file")
     gains.add_argument("--json", action="store_true", help="print JSON only")
+    gains.add_argument("--robot", default=None, help=ROBOT_HELP)
     gains.set_defaults(handler=_cmd_gains)
 
     check = sub.add_parser(

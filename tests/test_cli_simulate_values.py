@@ -31,7 +31,7 @@ HEADER = (
     "t x y heading speed yaw_rate pan tilt pan_rate tilt_rate pan_des tilt_des "
     "pan_rate_des tilt_rate_des pan_acc_des tilt_acc_des tau_pan tau_tilt "
     "pan_error tilt_error pan_acc tilt_acc pan_measured tilt_measured "
-    "tau_pan_applied tau_tilt_applied"
+    "tau_pan_applied tau_tilt_applied target_x target_y target_z"
 ).split()
 # Table 3 (K_p, K_v), as printed.
 TABLE_3 = {
@@ -141,6 +141,8 @@ def test_summary_metrics_follow_from_the_csv(results, name):
         max(abs(c[f"{j}_error"][after])) <= 0.005 for j in JOINTS
     )
     assert s["unreachable_time"] == 0.0
+    for axis, value in zip("xyz", (100.0, 100.0, 10.0), strict=True):
+        assert set(c[f"target_{axis}"].tolist()) == {value}  # the paper's fixed target
     assert met is (name == "optimal")  # Riccati misses it on pan (Section 5)
     # The recomputation has power: the pan peak is a negative torque, and the
     # error after t_f is not zero.

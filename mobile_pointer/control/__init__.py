@@ -12,8 +12,9 @@ from .discrete import ArmMeasurement, DiscreteController
 from .laws import (
     CONTROL_LAWS,
     ArmController,
+    ArmRange,
     SimplifiedLawController,
-    clamp_tilt,
+    clamp_reference,
     controller_for_law,
 )
 from .optimal import (
@@ -31,6 +32,7 @@ __all__ = [
     "ArmCommand",
     "ArmController",
     "ArmMeasurement",
+    "ArmRange",
     "ComputedTorqueController",
     "DiscreteController",
     "FiniteHorizonGains",
@@ -39,7 +41,7 @@ __all__ = [
     "GainWeights",
     "PDGains",
     "SimplifiedLawController",
-    "clamp_tilt",
+    "clamp_reference",
     "controller_for_law",
     "critically_damped_cost",
     "critically_damped_cost_derivative",

@@ -17,9 +17,9 @@ from typing import NamedTuple
 import numpy as np
 
 from ..motion import PlatformState, motion_in_world
-from ..pointing import PointingIK
+from ..pointing import Pointing
 from .controller import ArmCommand
-from .laws import ArmController, clamp_tilt
+from .laws import ArmController, ArmRange, clamp_reference
 
 __all__ = ["ArmMeasurement", "DiscreteController"]
 
@@ -46,23 +46,23 @@ class DiscreteController:
     Args:
         pointing: The pointing IK (Eq. 6, corrected).
         law: The control law, e.g. ``ComputedTorqueController``.
-        tilt_limits: ``(lower, upper)`` [rad]: the desired tilt is clamped
-            to them (an unreachable target holds the arm at the limit).
+        limits: The joints' position limits [rad]: the desired angles are
+            clamped to them (an unreachable target holds the arm at a limit).
         latency_ticks: Ticks from measurement to applied torque (>= 0).
     """
 
     def __init__(
         self,
-        pointing: PointingIK,
+        pointing: Pointing,
         law: ArmController,
-        tilt_limits: tuple[float, float],
+        limits: ArmRange,
         latency_ticks: int = 0,
     ) -> None:
         if latency_ticks < 0:
             raise ValueError(f"latency_ticks = {latency_ticks}, expected >= 0")
         self.pointing = pointing
         self.law = law
-        self.tilt_limits = tilt_limits
+        self.limits = limits
         self.latency_ticks = latency_ticks
         self._buffer: deque[ArmCommand] = deque()
         self._q = np.zeros(5)
@@ -88,7 +88,7 @@ class DiscreteController:
             ``latency_ticks`` ticks ago); its errors are those the
             controller saw then.
         """
-        reference = clamp_tilt(self.pointing.reference(platform), *self.tilt_limits)
+        reference = clamp_reference(self.pointing.reference(platform), self.limits)
         vx, vy, ax, ay = motion_in_world(
             platform.heading, platform.speed, platform.yaw_rate, platform.acceleration
         )

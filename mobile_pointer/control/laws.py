@@ -14,6 +14,9 @@
 
 from __future__ import annotations
 
+import math
+from typing import NamedTuple
+
 import numpy as np
 
 from ..dynamics import ArmDynamics
@@ -23,8 +26,9 @@ from .controller import ArmCommand, ComputedTorqueController, GainSchedule
 __all__ = [
     "CONTROL_LAWS",
     "ArmController",
+    "ArmRange",
     "SimplifiedLawController",
-    "clamp_tilt",
+    "clamp_reference",
     "controller_for_law",
 ]
 
@@ -91,17 +95,45 @@ def controller_for_law(
     return SimplifiedLawController(dynamics, schedule, law)
 
 
-def clamp_tilt(
-    reference: PointingReference, lower: float, upper: float
-) -> PointingReference:
-    """The reference with the tilt held at the nearer limit if it is outside.
+class ArmRange(NamedTuple):
+    """The joints' position limits [rad] (infinite for a continuous joint).
 
-    Outside ``[lower, upper]`` the target cannot be pointed at; the arm is
-    asked to stay at the limit (zero desired tilt rate and acceleration).
+    Attributes:
+        pan_lower: Lowest pan.
+        pan_upper: Highest pan.
+        tilt_lower: Lowest tilt.
+        tilt_upper: Highest tilt.
+    """
+
+    pan_lower: float = -math.inf
+    pan_upper: float = math.inf
+    tilt_lower: float = -math.inf
+    tilt_upper: float = math.inf
+
+    def reaches(self, reference: PointingReference) -> bool:
+        """Whether both desired angles are within the limits."""
+        return (
+            self.pan_lower <= reference.pan <= self.pan_upper
+            and self.tilt_lower <= reference.tilt <= self.tilt_upper
+        )
+
+
+def clamp_reference(
+    reference: PointingReference, limits: ArmRange
+) -> PointingReference:
+    """The reference with each angle held at its nearer limit if outside.
+
+    Outside the range the target cannot be pointed at; the arm is asked to
+    stay at the limit (zero desired rate and acceleration on that joint).
     Inside, the reference is returned as it is.
     """
-    tilt = reference.tilt
-    if lower <= tilt <= upper:
+    if limits.reaches(reference):
         return reference
-    held = lower if tilt < lower else upper
-    return reference._replace(tilt=held, tilt_rate=0.0, tilt_acc=0.0)
+    pan, tilt = reference.pan, reference.tilt
+    if not limits.pan_lower <= pan <= limits.pan_upper:
+        held = limits.pan_lower if pan < limits.pan_lower else limits.pan_upper
+        reference = reference._replace(pan=held, pan_rate=0.0, pan_acc=0.0)
+    if not limits.tilt_lower <= tilt <= limits.tilt_upper:
+        held = limits.tilt_lower if tilt < limits.tilt_lower else limits.tilt_upper
+        reference = reference._replace(tilt=held, tilt_rate=0.0, tilt_acc=0.0)
+    return reference

@@ -13,7 +13,7 @@ import pinocchio as pin
 
 from ..errors import InvalidInputError
 from ..motion import path_state_from_world
-from ..robot import Robot, to_pinocchio
+from ..robot import Configuration, Robot, to_pinocchio
 from .terms import ArmMatrices, _make_matrices, hand_derived_terms
 
 __all__ = [
@@ -40,8 +40,11 @@ class PinocchioArmDynamics:
         model: Pinocchio model of the robot (nq = 7, nv = 5).
     """
 
-    def __init__(self, model: pin.Model) -> None:
+    def __init__(
+        self, model: pin.Model, configuration: Configuration = to_pinocchio
+    ) -> None:
         self.model = model
+        self.configuration = configuration
         self.data = model.createData()
         self._q = np.zeros(model.nq)
         self._a = np.zeros(model.nv)
@@ -60,7 +63,7 @@ class PinocchioArmDynamics:
         Returns:
             The entries of M_M and h_M.
         """
-        qp = to_pinocchio(q, self._q)
+        qp = self.configuration(q, self._q)
         a = self._a
         a[0] = platform_acceleration[0]
         a[1] = platform_acceleration[1]
@@ -126,7 +129,7 @@ def arm_dynamics(robot: Robot, method: str = "pinocchio") -> ArmDynamics:
             not the one the hand-derived model assumes.
     """
     if method == "pinocchio":
-        return PinocchioArmDynamics(robot.model)
+        return PinocchioArmDynamics(robot.model, robot.to_pinocchio)
     if method == "analytic":
         return AnalyticArmDynamics(robot)
     raise InvalidInputError("method", method, f"one of {DYNAMICS_METHODS}")

@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
-from ..robot import to_pinocchio
+from ..robot import Configuration, to_pinocchio
 
 __all__ = ["PrescribedPlatformPlant"]
 
@@ -24,8 +24,11 @@ class PrescribedPlatformPlant:
         model: Pinocchio model of the robot; the plant keeps its own copy.
     """
 
-    def __init__(self, model: pin.Model) -> None:
+    def __init__(
+        self, model: pin.Model, configuration: Configuration = to_pinocchio
+    ) -> None:
         self.model = pin.Model(model)
+        self.configuration = configuration
         self.data = self.model.createData()
         self._q = np.zeros(self.model.nq)
         self._tau = np.zeros(self.model.nv)
@@ -48,7 +51,7 @@ class PrescribedPlatformPlant:
         Returns:
             ``(pan_acc, tilt_acc)`` [rad/s^2].
         """
-        qp = to_pinocchio(q, self._q)
+        qp = self.configuration(q, self._q)
         # The dynamics do not depend on x, y; Pinocchio's M^-1 recursion works
         # in world axes and loses digits far from the origin (1e-10 at 100 m).
         qp[0] = qp[1] = 0.0

@@ -17,7 +17,7 @@ import pinocchio as pin
 
 from ..errors import InvalidInputError
 from ..motion import validate_state
-from ..robot import Robot, to_pinocchio
+from ..robot import Robot
 
 __all__ = ["PlatformReactions", "platform_reactions"]
 
@@ -74,7 +74,7 @@ def platform_reactions(
             "arm_acceleration", arm_acceleration, "2 finite numbers (pan_acc, tilt_acc)"
         )
     a = np.concatenate([platform_acceleration, arm_acceleration])
-    tau = pin.rnea(robot.model, robot.data, to_pinocchio(q), v, a)
+    tau = pin.rnea(robot.model, robot.data, robot.to_pinocchio(q), v, a)
     c, s = math.cos(q[2]), math.sin(q[2])
     traction = tau[0] * c + tau[1] * s
     lateral = -tau[0] * s + tau[1] * c

@@ -11,12 +11,18 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from typing import NamedTuple
+from typing import NamedTuple, Protocol
 
 from ..errors import InvalidInputError, PointingSingularityError, require_finite
 from ..motion import FixedTarget, PlatformState, TargetTrajectory, motion_in_world
 
-__all__ = ["MIN_HORIZONTAL_DISTANCE", "PointingIK", "PointingReference", "wrap_angle"]
+__all__ = [
+    "MIN_HORIZONTAL_DISTANCE",
+    "Pointing",
+    "PointingIK",
+    "PointingReference",
+    "wrap_angle",
+]
 
 #: Horizontal target distance [m] below which the pan angle is undefined.
 MIN_HORIZONTAL_DISTANCE = 1e-6
@@ -43,6 +49,14 @@ class PointingReference(NamedTuple):
 
 
 _make_reference = PointingReference._make  # the hot path's constructor
+
+
+class Pointing(Protocol):
+    """A pointing IK: the closed form (:class:`PointingIK`) or a real head's."""
+
+    def reference(self, platform: PlatformState) -> PointingReference:
+        """The desired arm trajectory at the platform's state."""
+        ...
 
 
 def wrap_angle(angle: float) -> float:

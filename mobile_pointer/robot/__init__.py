@@ -8,6 +8,7 @@ from .configuration import (
     CONFIGURATION_NAMES,
     NQ_PINOCCHIO,
     PLATFORM_JOINTS,
+    Configuration,
     to_pinocchio,
 )
 from .model import Robot, default_urdf_path, load_robot
@@ -19,6 +20,7 @@ __all__ = [
     "GEOMETRY_TOLERANCE",
     "NQ_PINOCCHIO",
     "PLATFORM_JOINTS",
+    "Configuration",
     "JointLimits",
     "Robot",
     "RobotParameters",

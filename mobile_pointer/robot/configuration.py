@@ -9,7 +9,7 @@ vector). Pinocchio stores the continuous joints (heading, pan) as
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 
 import numpy as np
 
@@ -18,6 +18,7 @@ __all__ = [
     "CONFIGURATION_NAMES",
     "NQ_PINOCCHIO",
     "PLATFORM_JOINTS",
+    "Configuration",
     "to_pinocchio",
 ]
 
@@ -29,6 +30,11 @@ ARM_JOINTS = ("pan", "tilt")
 PLATFORM_JOINTS = ("platform_x", "platform_y", "platform_heading")
 #: Size of Pinocchio's configuration vector for this robot.
 NQ_PINOCCHIO = 7
+
+
+#: ``(q, out) -> Pinocchio's configuration``: how a robot stores
+#: ``(x, y, heading, pan, tilt)`` (``Robot.to_pinocchio``).
+Configuration = Callable[[Sequence[float] | np.ndarray, np.ndarray | None], np.ndarray]
 
 
 def to_pinocchio(

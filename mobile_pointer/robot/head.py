@@ -10,6 +10,7 @@ model has the paper robot's layout: v = (x', y', heading', pan', tilt').
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
@@ -135,7 +136,9 @@ class HeadRobot(Robot):
     def __repr__(self) -> str:
         return f"HeadRobot(name={self.name!r}, urdf={str(self.urdf_path)!r})"
 
-    def to_pinocchio(self, q, out: np.ndarray | None = None) -> np.ndarray:  # type: ignore[no-untyped-def]
+    def to_pinocchio(
+        self, q: Sequence[float] | np.ndarray, out: np.ndarray | None = None
+    ) -> np.ndarray:
         """``(x, y, heading, pan, tilt)`` as this model's configuration."""
         qp = np.empty(self.model.nq) if out is None else out
         qp[0] = q[0]

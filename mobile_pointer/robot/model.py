@@ -8,6 +8,7 @@ and limit. Nothing else in the package holds a physical constant.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
 from xml.etree import ElementTree
 
@@ -106,7 +107,7 @@ class Robot:
         return f"Robot(urdf_path={str(self.urdf_path)!r})"
 
     def to_pinocchio(
-        self, q: np.ndarray | list[float], out: np.ndarray | None = None
+        self, q: Sequence[float] | np.ndarray, out: np.ndarray | None = None
     ) -> np.ndarray:
         """``(x, y, heading, pan, tilt)`` as this model's configuration.
 
@@ -146,20 +147,28 @@ class Robot:
             raise self._model_assumption_problem
 
 
-def load_robot(urdf_path: str | Path | None = None) -> Robot:
-    """Load the mobile manipulator.
+def load_robot(robot: str | Path | None = None) -> Robot:
+    """Load a robot: the paper's, a shipped head, or your own.
 
     Args:
-        urdf_path: URDF file to read; the package's own robot by default.
+        robot: None or ``"paper"`` (the package's URDF); a ``.urdf`` file laid
+            out like it; ``"tiago"`` or ``"pr2"`` (from example-robot-data); or
+            a robot config TOML file (``mobile_pointer/robot/configs/``).
 
     Returns:
-        The robot, with Pinocchio and yourdfpy models of the same file.
+        The robot, with its Pinocchio model, limits and pointing frame.
 
     Raises:
         RobotDescriptionError: If the file is missing or unreadable, or a
-            link or joint is missing or of the wrong type or axis.
+            link, joint or frame is missing or of the wrong type or axis.
     """
-    return Robot(Path(urdf_path) if urdf_path is not None else default_urdf_path())
+    if robot is None or str(robot) == "paper":
+        return Robot(default_urdf_path())
+    if str(robot).endswith(".urdf"):
+        return Robot(Path(robot))
+    from .head import load_head_robot
+
+    return load_head_robot(robot)
 
 
 def _load_yourdfpy(path: Path) -> yourdfpy.URDF:

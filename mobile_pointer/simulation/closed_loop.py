@@ -13,16 +13,15 @@ torque may be held from the last controller tick (discrete control).
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable
 from typing import NamedTuple
 
 import numpy as np
 
-from ..control import ArmController, clamp_tilt
+from ..control import ArmController, ArmRange, clamp_reference
 from ..dynamics import PrescribedPlatformPlant
 from ..motion import PlatformState, PlatformTrajectory, motion_in_world
-from ..pointing import PointingIK, PointingReference, wrap_angle
+from ..pointing import Pointing, PointingReference, wrap_angle
 
 __all__ = ["ClosedLoop", "HeldCommand", "LoopSample"]
 
@@ -107,8 +106,8 @@ class ClosedLoop:
         pointing: The pointing IK (target and pivot height).
         controller: The controller (any law of ``CONTROL_LAWS``).
         plant: The arm's forward dynamics.
-        tilt_limits: ``(lower, upper)`` [rad]: the desired tilt is clamped to
-            them (None: never clamped).
+        limits: The joints' position limits [rad]: the desired angles are
+            clamped to them (None: never clamped).
         torque_limits: ``(pan, tilt)`` effort limits [N m] at which the
             applied torque saturates (None: no saturation).
         disturbance: A platform yaw disturbance on the plant (None: none).
@@ -117,10 +116,10 @@ class ClosedLoop:
     def __init__(
         self,
         platform: PlatformTrajectory,
-        pointing: PointingIK,
+        pointing: Pointing,
         controller: ArmController,
         plant: PrescribedPlatformPlant,
-        tilt_limits: tuple[float, float] | None = None,
+        limits: ArmRange | None = None,
         torque_limits: tuple[float, float] | None = None,
         disturbance: Disturbance | None = None,
     ) -> None:
@@ -128,7 +127,7 @@ class ClosedLoop:
         self.pointing = pointing
         self.controller = controller
         self.plant = plant
-        self.tilt_limits = tilt_limits or (-math.inf, math.inf)
+        self.limits = limits or ArmRange()
         self.torque_limits = torque_limits
         self.disturbance = disturbance
         self._q = np.zeros(5)
@@ -199,9 +198,8 @@ class ClosedLoop:
         p = self.platform.state(t)
         _, x, y, heading, speed, yaw_rate, acc, yaw_acc, _ = p
         reference = self.pointing.reference(p)
-        lower, upper = self.tilt_limits
-        if not lower <= reference.tilt <= upper:
-            reference = clamp_tilt(reference, lower, upper)
+        if not self.limits.reaches(reference):
+            reference = clamp_reference(reference, self.limits)
         vx, vy, ax, ay = motion_in_world(heading, speed, yaw_rate, acc)
         q, v, a = self._q, self._v, self._a
         q[0], q[1], q[2], q[3], q[4] = x, y, heading, pan, tilt

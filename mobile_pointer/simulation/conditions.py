@@ -112,14 +112,16 @@ def controller_model(robot: Robot, method: str, error: ModelErrorConfig) -> ArmD
     if all(s == 1.0 for s in (*error.mass_scale, *error.inertia_scale)):
         return arm_dynamics(robot, method)
     return PinocchioArmDynamics(
-        scaled_arm_model(robot.model, error.mass_scale, error.inertia_scale)
+        scaled_arm_model(robot.model, error.mass_scale, error.inertia_scale),
+        robot.to_pinocchio,
     )
 
 
 def plant_model(robot: Robot, error: ModelErrorConfig) -> PrescribedPlatformPlant:
     """The plant: the URDF truth, plus the payload if there is one."""
     if error.payload_mass == 0.0:
-        return PrescribedPlatformPlant(robot.model)
+        return PrescribedPlatformPlant(robot.model, robot.to_pinocchio)
     return PrescribedPlatformPlant(
-        with_payload(robot.model, error.payload_mass, error.payload_distance)
+        with_payload(robot.model, error.payload_mass, error.payload_distance),
+        robot.to_pinocchio,
     )

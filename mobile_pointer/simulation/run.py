@@ -26,6 +26,9 @@ CSV_COLUMNS = (
     "pan_rate",
     "tilt_rate",
     *LoopSample._fields[5:],
+    "target_x",
+    "target_y",
+    "target_z",
 )
 
 
@@ -62,6 +65,7 @@ class Run:
         wall_time_s: Integration wall time [s].
         configuration: ``t -> (x, y, heading, pan, tilt)`` at any time of the
             run, from the integrator's dense output (for animations).
+        target: ``t -> (x, y, z)`` of the target [m] at any time of the run.
         limits: The URDF's arm joint limits (reported against the run).
         torque_limited: Whether the applied torques saturated at the limits'
             efforts (``actuators.limits = "urdf"``).
@@ -78,6 +82,7 @@ class Run:
     rhs_evaluations: int
     wall_time_s: float
     configuration: Callable[[float], np.ndarray] = field(repr=False)
+    target: Callable[[float], np.ndarray] | None = field(repr=False, default=None)
     limits: dict[str, JointLimits] = field(default_factory=dict)
     torque_limited: bool = False
     unreachable_time: float = 0.0

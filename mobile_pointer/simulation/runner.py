@@ -23,6 +23,7 @@ from scipy.integrate import solve_ivp
 
 from ..control import (
     GAIN_SETS,
+    ArmRange,
     DiscreteController,
     FiniteHorizonGains,
     GainSchedule,
@@ -30,7 +31,7 @@ from ..control import (
     fastest_pole,
 )
 from ..errors import InvalidInputError, PointingSingularityError, ScenarioError
-from ..pointing import PointingIK
+from ..pointing import HeadPointingIK, Pointing, PointingIK
 from ..robot import ARM_JOINTS, Robot
 from .closed_loop import ClosedLoop, HeldCommand, LoopSample
 from .conditions import Sensors, controller_model, plant_model, yaw_disturbance
@@ -83,9 +84,13 @@ class PointingSimulation:
     def __init__(self, robot: Robot, scenario: Scenario) -> None:
         self.robot = robot
         self.scenario = scenario
-        params = robot.parameters
-        self.platform = scenario.platform_trajectory(params)
-        self.pointing = PointingIK(scenario.target.position, params.pivot_height)
+        self.platform = scenario.platform_trajectory(robot)
+        self.target = scenario.target_trajectory()
+        self.pointing: Pointing = (
+            PointingIK(self.target, robot.parameters.pivot_height)
+            if robot.closed_form_pointing
+            else HeadPointingIK(robot, self.target)
+        )
         self.plant = plant_model(robot, scenario.model_error)
         self.controller_dynamics = controller_model(
             robot, scenario.arm.controller_model, scenario.model_error
@@ -94,15 +99,17 @@ class PointingSimulation:
         urdf = scenario.actuators.limits == "urdf"
         self.torque_limits = efforts if urdf else None
         self.disturbance = yaw_disturbance(scenario.disturbance)
-        tilt0 = scenario.arm.initial_position[1]
-        limits = robot.arm_limits["tilt"]
-        if not limits.lower <= tilt0 <= limits.upper:
-            raise ScenarioError(
-                "arm.initial_position[1]",
-                tilt0,
-                f"a tilt in [{limits.lower}, {limits.upper}] rad (URDF joint limits)",
-            )
-        self.tilt_limits = (limits.lower, limits.upper)
+        pan, tilt = robot.arm_limits["pan"], robot.arm_limits["tilt"]
+        self.limits = ArmRange(pan.lower, pan.upper, tilt.lower, tilt.upper)
+        for k, joint in enumerate(ARM_JOINTS):
+            value, limit = scenario.arm.initial_position[k], robot.arm_limits[joint]
+            if not limit.lower <= value <= limit.upper:
+                raise ScenarioError(
+                    f"arm.initial_position[{k}]",
+                    value,
+                    f"a {joint} angle in [{limit.lower:g}, {limit.upper:g}] rad "
+                    f"(the URDF's limits of {robot.name}'s {joint} joint)",
+                )
         try:
             self.pointing.reference(self.platform.state(0.0))
         except PointingSingularityError as exc:
@@ -170,7 +177,7 @@ class PointingSimulation:
             self.pointing,
             law,
             self.plant,
-            self.tilt_limits,
+            self.limits,
             self.torque_limits,
             self.disturbance,
         )
@@ -182,9 +189,7 @@ class PointingSimulation:
         try:
             if rate > 0.0:
                 ticks = math.ceil(sc.controller.latency * rate - 1e-9)
-                discrete = DiscreteController(
-                    self.pointing, law, self.tilt_limits, ticks
-                )
+                discrete = DiscreteController(self.pointing, law, self.limits, ticks)
                 dense = run_discrete(
                     loop,
                     discrete,
@@ -231,11 +236,14 @@ class PointingSimulation:
         columns["pan_des"] = columns["pan_des"] + 2.0 * math.pi * turns
         tf = sc.gains.horizon
         at_tf = _sample(loop, tf, dense(tf), held(tf))
-        lower, upper = self.tilt_limits
         unreachable = [
-            not lower <= self.pointing.reference(self.platform.state(t)).tilt <= upper
+            not self.limits.reaches(self.pointing.reference(self.platform.state(t)))
             for t in times
         ]
+        targets = np.array([self.target.at(float(t))[:3] for t in times])
+        columns.update(
+            target_x=targets[:, 0], target_y=targets[:, 1], target_z=targets[:, 2]
+        )
 
         def configuration(t: float) -> np.ndarray:
             p = self.platform.state(t)
@@ -252,6 +260,7 @@ class PointingSimulation:
             rhs_evaluations=nfev,
             wall_time_s=wall_time,
             configuration=configuration,
+            target=lambda t: np.array(self.target.at(t)[:3]),
             limits={j: self.robot.arm_limits[j] for j in ARM_JOINTS},
             torque_limited=self.torque_limits is not None,
             unreachable_time=sum(unreachable) / sc.simulation.output_rate,

@@ -47,7 +47,7 @@ def _loop_parts(robot, scenario):
     law = controller_for_law(
         "computed_torque", sim.controller_dynamics, design_gains(scenario, "optimal")
     )
-    loop = ClosedLoop(sim.platform, sim.pointing, law, sim.plant, sim.tilt_limits)
+    loop = ClosedLoop(sim.platform, sim.pointing, law, sim.plant, sim.limits)
     return sim, law, loop
 
 
@@ -89,13 +89,13 @@ def test_latency_of_k_ticks_is_measurements_k_ticks_late(robot, k):
     args = (rate, 1.0, x0, 1e-8, 1e-10)
     latent = run_discrete(
         loop,
-        DiscreteController(sim.pointing, law, sim.tilt_limits, k),
+        DiscreteController(sim.pointing, law, sim.limits, k),
         Sensors(scenario.sensors),
         *args,
     )
     delayed = run_discrete(
         loop,
-        DelayedController(sim.pointing, law, sim.tilt_limits, k=k, rate=rate),
+        DelayedController(sim.pointing, law, sim.limits, k=k, rate=rate),
         DelayedSensors(scenario, k),
         *args,
     )
@@ -132,7 +132,7 @@ def test_step_costs_little(robot):
 
     scenario = mp.Scenario()
     sim, law, _ = _loop_parts(robot, scenario)
-    controller = DiscreteController(sim.pointing, law, sim.tilt_limits, 2)
+    controller = DiscreteController(sim.pointing, law, sim.limits, 2)
     state = sim.platform.state(4.3)
     measurement = ArmMeasurement(0.3, 0.05, 0.1, 0.01)
     per_tick = (
