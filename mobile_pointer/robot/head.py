@@ -100,6 +100,14 @@ class HeadRobot(Robot):
             posture[full.joints[full.getJointId(joint)].idx_q] = value
         self._check_axes(full, posture, where)
         self.wheel_radius, self.track = self._wheels(full, posture, where)
+        self.wheel_speed_limit = (
+            min(
+                float(full.velocityLimit[full.joints[full.getJointId(w)].idx_v])
+                for w in spec.wheels
+            )
+            if spec.wheels
+            else None
+        )
         keep = {spec.pan_joint, spec.tilt_joint}
         locked = [j for j in range(1, full.njoints) if full.names[j] not in keep]
         reduced, (reduced_visual,) = pin.buildReducedModel(

@@ -77,6 +77,8 @@ class Robot:
     #: at a pivot straight above the platform reference point).
     closed_form_pointing = True
     name = "paper"
+    #: The drive wheels' URDF velocity limit [rad/s] (None: no wheel joints).
+    wheel_speed_limit: float | None = None
 
     def __init__(self, urdf_path: Path) -> None:
         self.urdf_path = Path(urdf_path)

@@ -66,6 +66,7 @@ class Run:
         configuration: ``t -> (x, y, heading, pan, tilt)`` at any time of the
             run, from the integrator's dense output (for animations).
         target: ``t -> (x, y, z)`` of the target [m] at any time of the run.
+        platform: What the path demands of the wheels (``platform_demands``).
         limits: The URDF's arm joint limits (reported against the run).
         torque_limited: Whether the applied torques saturated at the limits'
             efforts (``actuators.limits = "urdf"``).
@@ -86,6 +87,7 @@ class Run:
     limits: dict[str, JointLimits] = field(default_factory=dict)
     torque_limited: bool = False
     unreachable_time: float = 0.0
+    platform: dict[str, Any] = field(default_factory=dict)
 
     def warnings(self) -> list[str]:
         """What a user should know: missed tolerance, limits exceeded."""
@@ -154,6 +156,7 @@ class Run:
                 j: peak(f"{j}_rate") > lim.velocity for j, lim in self.limits.items()
             },
             **self.condition_metrics(),
+            "platform": dict(self.platform),
             "warnings": self.warnings(),
             "rhs_evaluations": self.rhs_evaluations,
             "wall_time_s": self.wall_time_s,

@@ -35,6 +35,7 @@ from ..pointing import HeadPointingIK, Pointing, PointingIK
 from ..robot import ARM_JOINTS, Robot
 from .closed_loop import ClosedLoop, HeldCommand, LoopSample
 from .conditions import Sensors, controller_model, plant_model, yaw_disturbance
+from .demands import platform_demands
 from .gain_design import design_gains
 from .piecewise import run_discrete
 from .run import CSV_COLUMNS, JointPair, Run, uniform_times
@@ -264,6 +265,13 @@ class PointingSimulation:
             limits={j: self.robot.arm_limits[j] for j in ARM_JOINTS},
             torque_limited=self.torque_limits is not None,
             unreachable_time=sum(unreachable) / sc.simulation.output_rate,
+            platform=platform_demands(
+                self.platform,
+                times.tolist(),
+                self.robot.wheel_radius,
+                self.robot.track,
+                self.robot.wheel_speed_limit,
+            ),
         )
 
 
