@@ -78,6 +78,7 @@ class HeadPointingIK:
         self.across = np.vstack([first, _cross(self.axis, first)])
         self._pan_joint = self.model.getJointId(self.model.names[4])
         self._last: tuple[float, float] | None = None
+        self._tilt_up = self._tilt_sign()
         self._q = np.zeros(5)
 
     def _frame(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -91,6 +92,16 @@ class HeadPointingIK:
         )
         return pose.rotation, pose.translation, jacobian
 
+    def _tilt_sign(self) -> float:
+        """+1 if a positive tilt raises the pointing axis, -1 if it lowers it."""
+        q = np.zeros(5)
+        raised = []
+        for tilt in (-1e-3, 1e-3):
+            q[4] = tilt
+            rotation, _, _ = self._frame(q)
+            raised.append(float((rotation @ self.axis)[2]))
+        return 1.0 if raised[1] > raised[0] else -1.0
+
     def _initial_guess(self, q: np.ndarray, target: np.ndarray) -> tuple[float, float]:
         """Azimuth and elevation of the target seen from the pan joint."""
         qp = self.robot.to_pinocchio(q)
@@ -100,7 +111,7 @@ class HeadPointingIK:
         heading = q[2]
         return (
             wrap_angle(math.atan2(d[1], d[0]) - heading),
-            math.atan2(d[2], math.hypot(d[0], d[1])),
+            self._tilt_up * math.atan2(d[2], math.hypot(d[0], d[1])),
         )
 
     def solve(self, platform: PlatformState, target: np.ndarray) -> np.ndarray:
@@ -162,12 +173,31 @@ class HeadPointingIK:
             q[4] += scale * step[1]
         return False
 
+    def _out_of_reach(
+        self, platform: PlatformState, target: np.ndarray
+    ) -> PointingReference:
+        """A reference where no pan and tilt point at the target.
+
+        On the pan axis, say: hold the last pan and ask for the target's
+        elevation, at rest; the simulation clamps that to the limits and
+        reports the time out of reach.
+        """
+        q = self._q
+        q[0], q[1], q[2] = platform.x, platform.y, platform.heading
+        pan, tilt = self._initial_guess(q, target)
+        if self._last is not None:
+            pan = self._last[0]
+        return PointingReference(wrap_angle(pan), tilt, 0.0, 0.0, 0.0, 0.0)
+
     def reference(self, platform: PlatformState) -> PointingReference:
         """The desired arm trajectory at the platform's state (any target)."""
         t = platform.time
         tx, ty, tz, tvx, tvy, tvz, tax, tay, taz = self.target.at(t)
         target = np.array([tx, ty, tz])
-        q = self.solve(platform, target)
+        try:
+            q = self.solve(platform, target)
+        except PointingSingularityError:
+            return self._out_of_reach(platform, target)
         pan, tilt = float(q[3]), float(q[4])
         vx, vy, ax, ay = motion_in_world(
             platform.heading, platform.speed, platform.yaw_rate, platform.acceleration

@@ -92,10 +92,18 @@ def test_rates_and_accelerations_match_finite_differences(name, default_path):
                 )
 
 
-def test_a_target_on_the_pan_axis_is_refused():
-    robot = HEADS["tiago"]
+@pytest.mark.parametrize("name", sorted(HEADS))
+def test_a_target_straight_above_asks_for_the_head_to_look_up(name):
+    """Above the pan axis no pan and tilt point at it: the reference asks to
+    look up (the simulation clamps it at the tilt limit) and to stay still."""
+    robot = HEADS[name]
     state = PlatformState(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
-    pan_axis = robot.frame_in_world(np.zeros(5), "head_1_link")[:3, 3]
-    ik = HeadPointingIK(robot, (pan_axis[0], pan_axis[1], pan_axis[2] + 0.5))
-    with pytest.raises(mp.PointingSingularityError):
-        ik.reference(state)
+    pan_axis = robot.frame_in_world(np.zeros(5), robot.model.names[4])[:3, 3]
+    ik = HeadPointingIK(robot, (pan_axis[0], pan_axis[1], pan_axis[2] + 2.0))
+    ref = ik.reference(state)
+    up = robot.frame_in_world(
+        np.array([0, 0, 0, ref.pan, 0.9 * ref.tilt]), robot.pointing_frame
+    )
+    assert (up[:3, :3] @ robot.pointing_axis)[2] > 0.5  # towards the target, up
+    assert abs(ref.tilt) > robot.arm_limits["tilt"].upper - 1e-9 or abs(ref.tilt) > 1.0
+    assert (ref.pan_rate, ref.tilt_rate, ref.pan_acc, ref.tilt_acc) == (0, 0, 0, 0)
