@@ -2,14 +2,11 @@
 
 The state ``(pan, tilt, pan_rate, tilt_rate)`` is integrated by
 Dormand-Prince 5(4) (``solve_ivp(method="RK45")``, or the scenario's
-``simulation.method``) with
+``simulation.method``: the same on the fused loop, Radau, LSODA; discrete
+control piecewise between ticks) with
 :class:`~mobile_pointer.simulation.closed_loop.ClosedLoop` as right-hand
-side, then sampled on a uniform grid from the dense output.
-
-Stiff loops are found before they run: after feedback linearisation the
-error obeys ``e'' + K_v e' + K_p e = 0`` (Eq. 20), whose fastest pole s
-bounds RK45's step to about ``RK45_STABILITY / |s|``; an RK45 run estimated
-to need more than ``MAX_RHS_EVALUATIONS`` right-hand sides is refused.
+side, then sampled on a uniform grid from the dense output. Stiff loops are
+refused before they run (:mod:`~mobile_pointer.simulation.stiffness`).
 """
 
 from __future__ import annotations
@@ -17,6 +14,7 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 from scipy.integrate import solve_ivp
@@ -25,10 +23,8 @@ from ..control import (
     GAIN_SETS,
     ArmRange,
     DiscreteController,
-    FiniteHorizonGains,
     GainSchedule,
     controller_for_law,
-    fastest_pole,
 )
 from ..errors import InvalidInputError, PointingSingularityError, ScenarioError
 from ..pointing import HeadPointingIK, Pointing, PointingIK
@@ -36,36 +32,15 @@ from ..robot import ARM_JOINTS, Robot
 from .closed_loop import ClosedLoop, HeldCommand, LoopSample
 from .conditions import Sensors, controller_model, plant_model, yaw_disturbance
 from .demands import platform_demands
+from .dopri import dopri5
+from .fast_loop import fused_loop
 from .gain_design import design_gains
 from .piecewise import run_discrete
 from .run import CSV_COLUMNS, JointPair, Run, uniform_times
 from .schema import MAX_RHS_EVALUATIONS, Scenario
+from .stiffness import RK45_STABILITY, rk45_estimate
 
 __all__ = ["RK45_STABILITY", "PointingSimulation", "rk45_estimate", "simulate"]
-
-#: |h s| at which Dormand-Prince 5(4) stops being stable on the negative
-#: real axis (Hairer & Wanner, Solving ODEs II, Fig. IV.2.1: about 3.3).
-RK45_STABILITY = 3.3
-
-
-def rk45_estimate(schedule: GainSchedule, duration: float) -> tuple[float, int]:
-    """The fastest pole of the error dynamics, and RK45's cost from it.
-
-    Args:
-        schedule: Both joints' gains (finite-horizon ones count with their
-            infinite-horizon limit, the largest they reach).
-        duration: Simulated time [s].
-
-    Returns:
-        ``(|s| [1/s], right-hand sides)``: 6 per step (FSAL) of at most
-        ``RK45_STABILITY / |s|``; accuracy may need more, never fewer.
-    """
-    poles = [
-        fastest_pole(g.steady if isinstance(g, FiniteHorizonGains) else g)
-        for g in (schedule.pan, schedule.tilt)
-    ]
-    pole = max(poles)
-    return pole, math.ceil(6.0 * duration * pole / RK45_STABILITY)
 
 
 class PointingSimulation:
@@ -133,7 +108,8 @@ class PointingSimulation:
         sc = self.scenario
         schedule = design_gains(sc, name)
         pole, evaluations = rk45_estimate(schedule, sc.simulation.duration)
-        if sc.simulation.method == "RK45" and evaluations > MAX_RHS_EVALUATIONS:
+        rk45 = sc.simulation.method.startswith("RK45")
+        if rk45 and evaluations > MAX_RHS_EVALUATIONS:
             raise ScenarioError(
                 "simulation.method",
                 sc.simulation.method,
@@ -187,6 +163,7 @@ class PointingSimulation:
         rate = sc.controller.rate
         start = time.perf_counter()
         held: Callable[[float], HeldCommand | None] = _no_hold
+        dense: Any
         try:
             if rate > 0.0:
                 ticks = math.ceil(sc.controller.latency * rate - 1e-9)
@@ -202,6 +179,12 @@ class PointingSimulation:
                     sc.simulation.atol,
                 )
                 held, nfev = dense.held_at, dense.rhs_evaluations
+            elif sc.simulation.method == "RK45-fast":
+                fast = fused_loop(self, schedule)
+                dense = dopri5(
+                    fast.rhs, 0.0, duration, x0, sc.simulation.rtol, sc.simulation.atol
+                )
+                nfev = dense.rhs_evaluations
             else:
                 solution = solve_ivp(
                     loop.rhs,

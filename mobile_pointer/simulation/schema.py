@@ -52,7 +52,7 @@ MAX_SAMPLES = 1_000_000
 MAX_FRAMES = 15_000  # about 10 MB of animation.html
 #: Integrators of ``simulation.method``: Dormand-Prince (the paper's
 #: default), or an implicit one for stiff loops.
-METHODS = ("RK45", "Radau", "LSODA")
+METHODS = ("RK45", "RK45-fast", "Radau", "LSODA")
 #: Most right-hand sides an RK45 run may be estimated to need (about 10 s);
 #: past it the run is refused before it starts, pointing at Radau or LSODA.
 MAX_RHS_EVALUATIONS = 200_000
@@ -138,7 +138,10 @@ class SimulationConfig:
     gains: str = key("both", Choice(GAIN_CHOICES), "gain sets to simulate")
     duration: float = key(10.0, Real(Bound(0.01, MAX_TIME, "s")), "simulated time [s]")
     method: str = key(
-        "RK45", Choice(METHODS), "integrator (RK45: Dormand-Prince, the paper)"
+        "RK45",
+        Choice(METHODS),
+        "integrator (RK45: Dormand-Prince, the paper; RK45-fast: the same on a "
+        "fused loop)",
     )
     rtol: float = key(1e-7, Real(Bound(1e-13, 1e-3)), "integrator rtol")
     atol: float = key(1e-9, Real(Bound(1e-15, 1e-3)), "integrator atol")
