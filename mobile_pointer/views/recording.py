@@ -26,7 +26,8 @@ def recording_html(
 
     Args:
         robot: The robot.
-        target: Target position [m].
+        target: Target position [m] (the run's own moving target, if it
+            has one, wins).
         run: The run to show.
         frame_rate: Frames per second of the recording.
 
@@ -53,7 +54,7 @@ def draw_run(
     """
     scene = PointingScene.for_run(robot, target, run)
     scene.draw(vis)
-    scene.show(vis, run.configuration(0.0))
+    scene.show(vis, run.configuration(0.0), 0.0)
     times = uniform_times(float(run.columns["t"][-1]), frame_rate)
     return scene.animation(vis, run.configuration, times, frame_rate)
 

@@ -1,19 +1,26 @@
 """meshcat scene of a run: the robot, the target and the pointing rays.
 
-The robot's geometry is Pinocchio's visual model of the URDF (boxes,
-cylinders, spheres with their URDF colours), so the picture is the model.
-Node names are stable (tests and users rely on them); in the browser they sit
-under ``/meshcat/``:
+The robot's geometry is Pinocchio's visual model of the URDF
+(:mod:`~mobile_pointer.views.visuals`: primitives and the real meshes, with
+their URDF colours), so the picture is the model. Node names are stable
+(tests and users rely on them); in the browser they sit under ``/meshcat/``:
 
 ========================================  =====================================
-``mobile_pointer/robot/<link>``           link frame (platform, pan_link, arm),
-                                          animated
+``mobile_pointer/robot/<link>``           link moved by the heading, pan or tilt
+                                          joint (the paper: platform, pan_link,
+                                          arm), animated by Pinocchio's FK
 ``mobile_pointer/robot/<link>/<visual>``  URDF visual, e.g. ``platform/wheel_left``
-``mobile_pointer/robot/arm/ray``          the arm's pointing direction (red), 3 m
-``mobile_pointer/to_target``              pivot frame, x towards the target,
-                                          animated; its child ``line`` (green)
-                                          reaches the target
-``mobile_pointer/target``                 the target (magenta sphere, 1 m radius)
+``mobile_pointer/robot/arm/ray``          the paper's arm direction (red), 3 m
+``mobile_pointer/camera_ray``             other robots: the pointing frame, x
+                                          along the pointing axis, scaled to
+                                          the target's distance; its child
+                                          ``line`` (red) ends at the target
+``mobile_pointer/to_target``              pivot (pan joint) frame, x towards
+                                          the target, animated; its child
+                                          ``line`` (green) reaches the target
+``mobile_pointer/target``                 the target (magenta sphere), animated
+                                          when it moves
+``mobile_pointer/target_path``            the target's path (when it moves)
 ``mobile_pointer/path``                   the platform's path (dark line)
 ========================================  =====================================
 
@@ -21,49 +28,40 @@ Poses are world poses relative to the ``mobile_pointer`` node. meshcat
 0.3.2's camera always looks at the viewer's origin, so that node is shifted
 to put the middle of the platform's path there, and the camera is placed
 behind the path, looking towards the target, with its far plane beyond the
-target (which is typically far away: 141 m in the paper's scenario).
+target (which may be far away: 141 m in the paper's scenario).
 
-The angle between ``ray`` and ``to_target/line`` is the pointing error.
+The paper's robot with its fixed target keeps its original look: a green
+line 2 % longer than the farthest distance to the target. With a moving
+target, or a real robot, the green line is scaled (``scale`` animated) to
+end at the target. The angle between the red ray and the green line is the
+pointing error (Eq. 26 drives it to zero).
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from typing import Any
 
 import numpy as np
 import pinocchio as pin
 
-from ..errors import RobotDescriptionError
-from ..robot import Robot, to_pinocchio
+from ..robot import Robot
 from ..simulation import Run
 from ._meshcat import Animation, meshcat, mg
+from .visuals import Y_TO_X, animated_links, material, translation, visual_objects
 
 __all__ = ["LINK_JOINTS", "ROOT", "PointingScene"]
 
 ROOT = "mobile_pointer"
-#: Animated link node -> the Pinocchio joint whose frame it follows.
+#: The paper robot's animated link nodes -> the joint whose frame they follow.
 LINK_JOINTS = {"platform": "platform_heading", "pan_link": "pan", "arm": "tilt"}
-RAY_LENGTH = 3.0  # [m] beyond the arm tip
+RAY_LENGTH = 3.0  # [m] beyond the paper's arm tip
 #: Colour of the target sphere (magenta: no other object has it).
 TARGET_RGBA = (0.9, 0.1, 0.9, 1.0)
-# meshcat cylinders are along their local y axis, coal's along z.
-_Y_TO_Z = np.array([[1.0, 0, 0, 0], [0, 0, -1.0, 0], [0, 1.0, 0, 0], [0, 0, 0, 1.0]])
-_Y_TO_X = np.array([[0, 1.0, 0, 0], [-1.0, 0, 0, 0], [0, 0, 1.0, 0], [0, 0, 0, 1.0]])
-
-
-def _material(rgba: Sequence[float], **kwargs: Any) -> mg.MeshLambertMaterial:
-    r, g, b, a = (float(c) for c in rgba)
-    color = (round(r * 255) << 16) | (round(g * 255) << 8) | round(b * 255)
-    if a < 1.0:
-        kwargs.update(transparent=True, opacity=a)
-    return mg.MeshLambertMaterial(color=color, **kwargs)
-
-
-def _translation(x: float, y: float, z: float) -> np.ndarray:
-    matrix = np.eye(4)
-    matrix[:3, 3] = (x, y, z)
-    return matrix
+RAY_RGBA = (0.9, 0.1, 0.1, 1.0)
+TARGET_NODE = f"{ROOT}/target"
+TO_TARGET = f"{ROOT}/to_target"
+CAMERA_RAY = f"{ROOT}/camera_ray"
+Target = Sequence[float] | Callable[[float], np.ndarray]
 
 
 class PointingScene:
@@ -71,113 +69,104 @@ class PointingScene:
 
     Args:
         robot: The robot (Pinocchio model and visual model).
-        target: Target position in the world [m].
+        target: Target position in the world [m], or ``t -> position``.
         path_xy: Platform path to draw, shape (N, 2) [m].
+        target_path: The target's positions over the run, shape (M, 3) [m]
+            (default: its position at t = 0 only).
     """
 
     def __init__(
-        self, robot: Robot, target: Sequence[float], path_xy: np.ndarray
+        self,
+        robot: Robot,
+        target: Target,
+        path_xy: np.ndarray,
+        target_path: np.ndarray | None = None,
     ) -> None:
         self.robot = robot
-        self.target = np.asarray(target, dtype=float)
+        if callable(target):
+            self.target_at: Callable[[float], np.ndarray] = target
+        else:
+            fixed = np.asarray(target, dtype=float)
+            self.target_at = lambda t: fixed
+        self.target = np.asarray(self.target_at(0.0), dtype=float)
         self.path_xy = np.asarray(path_xy, dtype=float)
+        self.target_path = (
+            self.target[None, :]
+            if target_path is None
+            else np.asarray(target_path, dtype=float).reshape(-1, 3)
+        )
+        self.moving = bool(np.ptp(self.target_path, axis=0).max() > 0.0)
+        self.paper = robot.parameters is not None
+        self.scaled_line = self.moving or not self.paper
         self.model = pin.Model(robot.model)
         self.data = self.model.createData()
         self._q = np.zeros(self.model.nq)
-        self._joint_ids = {
-            link: self.model.getJointId(j) for link, j in LINK_JOINTS.items()
-        }
-        self._pan_id = self.model.getJointId("pan")
+        self._joint_ids = animated_links(robot)
+        self._pan_id = 4  # (x, y, heading, pan, tilt): the pan joint
+        self._frame_id = self.model.getFrameId(robot.pointing_frame)
+        ground = np.column_stack([self.path_xy, np.zeros(len(self.path_xy))])
+        gaps = self.target_path[:, None, :] - ground[None, :, :]
+        self.farthest = float(np.linalg.norm(gaps, axis=2).max())
+        #: Radius of the target sphere [m]: about 1/140 of its farthest
+        #: distance (visible from the path), from 0.1 m to 1 m (the paper's).
+        self.target_radius = float(np.clip(self.farthest / 140.0, 0.1, 1.0))
 
     @classmethod
-    def for_run(cls, robot: Robot, target: Sequence[float], run: Run) -> PointingScene:
-        """The scene of a simulation run (its platform path drawn)."""
-        return cls(robot, target, np.column_stack([run.columns["x"], run.columns["y"]]))
+    def for_run(cls, robot: Robot, target: Target, run: Run) -> PointingScene:
+        """The scene of a simulation run (its platform and target paths drawn).
+
+        The run's own target (``run.target``, ``target_x/y/z``) wins over
+        ``target`` when the run has one.
+        """
+        c = run.columns
+        path = np.column_stack([c["x"], c["y"]])
+        if run.target is None:
+            return cls(robot, target, path)
+        if "target_x" in c:
+            points = np.column_stack([c["target_x"], c["target_y"], c["target_z"]])
+        else:
+            points = np.array([run.target(float(t)) for t in c["t"]])
+        return cls(robot, run.target, path, points)
 
     def visuals(self) -> list[tuple[str, mg.Geometry, np.ndarray, Sequence[float]]]:
         """``(node, geometry, placement in the node frame, rgba)`` per visual.
 
-        Visuals of a link fixed to an animated link (``arm_tip`` to ``arm``)
-        go under that link's node, named ``<their link>_<visual>``; visuals of
-        ``world`` under ``mobile_pointer/world``.
-
         Raises:
-            RobotDescriptionError: For a visual on a platform carriage, or a
-                shape other than a box, cylinder or sphere.
+            RobotDescriptionError: See :func:`~.visuals.visual_objects`.
         """
-        link_of_joint = {jid: link for link, jid in self._joint_ids.items()}
-        counters: dict[str, int] = {}
-        out = []
-        for obj in self.robot.visual_model.geometryObjects:
-            frame = self.model.frames[obj.parentFrame].name
-            index = counters.get(frame, 0)
-            counters[frame] = index + 1
-            names = [v.name for v in self.robot.urdf.link_map[frame].visuals]
-            name = (names[index] if index < len(names) else None) or f"visual_{index}"
-            if obj.parentJoint == 0:
-                node = f"{ROOT}/world/{name}"
-            elif obj.parentJoint in link_of_joint:
-                link = link_of_joint[obj.parentJoint]
-                label = name if frame == link else f"{frame}_{name}"
-                node = f"{ROOT}/robot/{link}/{label}"
-            else:
-                raise RobotDescriptionError(
-                    f"link '{frame}' visual '{name}'",
-                    "not drawn: visuals belong on world, platform, pan_link, arm "
-                    "or links fixed to them",
-                )
-            try:
-                shape, correction = self._shape(obj.geometry)
-            except ValueError as exc:
-                raise RobotDescriptionError(
-                    f"link '{frame}' visual '{name}'", str(exc)
-                ) from None
-            out.append(
-                (node, shape, obj.placement.homogeneous @ correction, obj.meshColor)
-            )
-        return out
-
-    @staticmethod
-    def _shape(geometry: Any) -> tuple[mg.Geometry, np.ndarray]:
-        kind = type(geometry).__name__
-        if kind == "Box":
-            return mg.Box((2.0 * np.asarray(geometry.halfSide)).tolist()), np.eye(4)
-        if kind == "Cylinder":
-            return (
-                mg.Cylinder(2.0 * float(geometry.halfLength), float(geometry.radius)),
-                _Y_TO_Z,
-            )
-        if kind == "Sphere":
-            return mg.Sphere(float(geometry.radius)), np.eye(4)
-        raise ValueError(
-            f"unsupported visual geometry {kind} (boxes, cylinders, spheres only)"
-        )
+        return visual_objects(self.robot, ROOT)
 
     def draw(self, vis: meshcat.Visualizer) -> None:
         """Create every object of the scene (static parts included)."""
         for node, shape, placement, rgba in self.visuals():
-            vis[node].set_object(shape, _material(rgba))
+            vis[node].set_object(shape, material(rgba))
             vis[node].set_transform(placement)
-        tip = self.robot.parameters.arm_length
-        ray = vis[f"{ROOT}/robot/arm/ray"]
-        ray.set_object(mg.Cylinder(RAY_LENGTH, 0.008), _material((0.9, 0.1, 0.1, 1.0)))
-        ray.set_transform(_translation(tip + 0.5 * RAY_LENGTH, 0, 0) @ _Y_TO_X)
-        reach = 1.02 * (
-            np.linalg.norm(self.target[:2] - self.path_xy, axis=1).max()
-            + abs(self.target[2])
-        )
-        line = vis[f"{ROOT}/to_target/line"]
-        line.set_object(mg.Cylinder(reach, 0.005), _material((0.1, 0.7, 0.2, 0.8)))
-        line.set_transform(_translation(0.5 * reach, 0, 0) @ _Y_TO_X)
-        vis[f"{ROOT}/target"].set_object(mg.Sphere(1.0), _material(TARGET_RGBA))
-        vis[f"{ROOT}/target"].set_transform(_translation(*self.target))
-        points = np.column_stack([self.path_xy, np.full(len(self.path_xy), 0.005)])
-        vis[f"{ROOT}/path"].set_object(
-            mg.Line(
-                mg.PointsGeometry(points.T.astype(np.float32)),
-                mg.LineBasicMaterial(color=0x333333),
+        if self.paper:
+            tip = self.robot.parameters.arm_length
+            ray = vis[f"{ROOT}/robot/arm/ray"]
+            ray.set_object(mg.Cylinder(RAY_LENGTH, 0.008), material(RAY_RGBA))
+            ray.set_transform(translation(tip + 0.5 * RAY_LENGTH, 0, 0) @ Y_TO_X)
+        else:
+            ray = vis[f"{CAMERA_RAY}/line"]
+            ray.set_object(mg.Cylinder(1.0, 0.006), material(RAY_RGBA))
+            ray.set_transform(translation(0.5, 0, 0) @ Y_TO_X)
+        reach = 1.0  # [m] scaled to the target's distance, or the paper's look:
+        if not self.scaled_line:
+            reach = 1.02 * (
+                np.linalg.norm(self.target[:2] - self.path_xy, axis=1).max()
+                + abs(self.target[2])
             )
+        line = vis[f"{TO_TARGET}/line"]
+        line.set_object(mg.Cylinder(reach, 0.005), material((0.1, 0.7, 0.2, 0.8)))
+        line.set_transform(translation(0.5 * reach, 0, 0) @ Y_TO_X)
+        vis[TARGET_NODE].set_object(
+            mg.Sphere(self.target_radius), material(TARGET_RGBA)
         )
+        vis[TARGET_NODE].set_transform(translation(*self.target))
+        points = np.column_stack([self.path_xy, np.full(len(self.path_xy), 0.005)])
+        vis[f"{ROOT}/path"].set_object(_polyline(points, 0x333333))
+        if self.moving:
+            vis[f"{ROOT}/target_path"].set_object(_polyline(self.target_path, 0xB040B0))
         self._place_camera(vis)
 
     def _place_camera(self, vis: meshcat.Visualizer) -> None:
@@ -185,39 +174,64 @@ class PointingScene:
 
         The path's centre goes to the viewer's origin (where meshcat's camera
         looks), the camera behind the path, away from the target, and its far
-        plane (meshcat's default: 100 m) beyond the target.
+        plane (meshcat's default: 100 m) beyond the target. A moving target
+        within 20 m of the path is framed too.
         """
         low, high = self.path_xy.min(axis=0), self.path_xy.max(axis=0)
         centre = 0.5 * (low + high)
-        vis[ROOT].set_transform(_translation(-centre[0], -centre[1], 0.0))
+        near = np.linalg.norm(self.target_path[:, :2] - centre, axis=1) < 20.0
+        if self.moving and near.all():
+            low = np.minimum(low, self.target_path[:, :2].min(axis=0))
+            high = np.maximum(high, self.target_path[:, :2].max(axis=0))
+            centre = 0.5 * (low + high)
+        vis[ROOT].set_transform(translation(-centre[0], -centre[1], 0.0))
         radius = 0.5 * float(np.linalg.norm(high - low)) + 0.5
-        towards = self.target[:2] - centre
+        towards = self.target_path[:, :2].mean(axis=0) - centre
         distance = float(np.linalg.norm(towards))
         ahead = towards / distance if distance > 1e-9 else np.array([0.0, 1.0])
         side = np.array([ahead[1], -ahead[0]])
         x, y = radius * (-1.15 * ahead + 0.45 * side)
         z = 0.4 * radius
+        if not self.paper:  # a real robot is tall for its path: look down on it
+            pin.forwardKinematics(self.model, self.data, pin.neutral(self.model))
+            z = max(z, 1.5 * float(self.data.oMi[self._pan_id].translation[2]))
         camera = vis["/Cameras/default/rotated/<object>"]
         camera.set_property("position", [x, z, -y])  # three.js is y-up
-        reach = float(np.linalg.norm(self.target - [*centre, 0.0]))
+        reach = float(np.linalg.norm(self.target_path - [*centre, 0.0], axis=1).max())
         camera.set_property("far", 2.0 * (reach + 2.0 * radius))
         vis["/Axes"].set_property("visible", False)  # the viewer's origin is not ours
 
-    def poses(self, q: np.ndarray) -> dict[str, np.ndarray]:
-        """World poses of the animated nodes at configuration q."""
-        pin.forwardKinematics(self.model, self.data, to_pinocchio(q, self._q))
+    def poses(self, q: np.ndarray, t: float = 0.0) -> dict[str, np.ndarray]:
+        """World poses of the animated nodes at configuration q and time t.
+
+        Scaled nodes (the lines that end at the target) carry their scale in
+        the columns of the rotation part.
+        """
+        pin.forwardKinematics(
+            self.model, self.data, self.robot.to_pinocchio(q, self._q)
+        )
         out = {
             f"{ROOT}/robot/{link}": self.data.oMi[jid].homogeneous.copy()
             for link, jid in self._joint_ids.items()
         }
+        target = np.asarray(self.target_at(t), dtype=float)
         pivot = self.data.oMi[self._pan_id].translation
-        direction = self.target - pivot
-        out[f"{ROOT}/to_target"] = _look_along(pivot, direction)
+        out[TO_TARGET] = _look_along(pivot, target - pivot)
+        if self.scaled_line:
+            out[TO_TARGET][:3, 0] *= np.linalg.norm(target - pivot)
+        if not self.paper:
+            frame = pin.updateFramePlacement(self.model, self.data, self._frame_id)
+            axis = frame.rotation @ self.robot.pointing_axis
+            pose = _look_along(frame.translation, axis)
+            pose[:3, 0] *= np.linalg.norm(target - frame.translation)
+            out[CAMERA_RAY] = pose
+        if self.moving:
+            out[TARGET_NODE] = translation(*target)
         return out
 
-    def show(self, vis: meshcat.Visualizer, q: np.ndarray) -> None:
-        """Put the animated nodes at configuration q."""
-        for node, pose in self.poses(q).items():
+    def show(self, vis: meshcat.Visualizer, q: np.ndarray, t: float = 0.0) -> None:
+        """Put the animated nodes at configuration q and time t."""
+        for node, pose in self.poses(q, t).items():
             vis[node].set_transform(pose)
 
     def animation(
@@ -227,13 +241,30 @@ class PointingScene:
         times: np.ndarray,
         frame_rate: float,
     ) -> Animation:
-        """An animation with one frame per entry of ``times`` (k / frame_rate)."""
+        """An animation with one frame per entry of ``times`` (k / frame_rate).
+
+        The lines that end at the target get a ``scale`` track (meshcat's
+        keyframes hold position and rotation only).
+        """
         animation = Animation(default_framerate=frame_rate)
+        scaled = {CAMERA_RAY} | ({TO_TARGET} if self.scaled_line else set())
         for frame, t in enumerate(times):
-            with animation.at_frame(vis, frame) as target:
-                for node, pose in self.poses(configuration(t)).items():
-                    target[node].set_transform(pose)
+            with animation.at_frame(vis, frame) as keys:
+                for node, pose in self.poses(configuration(t), float(t)).items():
+                    if node in scaled:
+                        scale = np.linalg.norm(pose[:3, :3], axis=0)
+                        pose = pose.copy()
+                        pose[:3, :3] /= scale
+                        keys[node].set_property("scale", "vector3", scale.tolist())
+                    keys[node].set_transform(pose)
         return animation
+
+
+def _polyline(points: np.ndarray, color: int) -> mg.Line:
+    return mg.Line(
+        mg.PointsGeometry(np.asarray(points).T.astype(np.float32)),
+        mg.LineBasicMaterial(color=color),
+    )
 
 
 def _look_along(origin: np.ndarray, direction: np.ndarray) -> np.ndarray:
