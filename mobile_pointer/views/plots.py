@@ -1,9 +1,9 @@
 """Figures of a simulation (the paper's Figs. 4-6, plus the errors).
 
 Figures are drawn on ``matplotlib.figure.Figure`` objects directly, never
-through pyplot: no window, no display needed, and a user's interactive
-backend is left alone. :func:`draw_figures` returns them (for inspection),
-:func:`save_figures` writes them.
+through pyplot: no window, no display, a user's backend left alone.
+:func:`draw_figures` returns them (for inspection), :func:`save_figures`
+writes them.
 """
 
 from __future__ import annotations
@@ -16,6 +16,7 @@ import numpy as np
 
 from ..robot import ARM_JOINTS
 from ..simulation import Run
+from .path_plot import draw_path, target_moves, target_panel
 
 __all__ = ["EARLY", "FIGURES", "draw_figures", "save_figures"]
 
@@ -43,55 +44,6 @@ def _figure(rows: int, columns: int = 1, **kwargs: Any) -> tuple[Any, Any]:
 
     figure = Figure(figsize=kwargs.pop("figsize"))
     return figure, figure.subplots(rows, columns, squeeze=False, **kwargs)
-
-
-def _path(run: Run, target: tuple[float, ...]) -> Any:
-    c = run.columns
-    fig, axes = _figure(1, figsize=(6.0, 5.0))
-    ax = axes[0, 0]
-    ax.plot(c["x"], c["y"], color="0.2", lw=1.8, label="platform reference point")
-    ax.plot(c["x"][0], c["y"][0], "o", color="tab:green", label="start")
-    ax.plot(c["x"][-1], c["y"][-1], "s", color="tab:red", label="end")
-    step = max(1, len(c["t"]) // 12)
-    ax.quiver(
-        c["x"][::step],
-        c["y"][::step],
-        np.cos(c["heading"][::step]),
-        np.sin(c["heading"][::step]),
-        color="0.5",
-        width=0.004,
-        scale=25,
-        label="heading",
-    )
-    start = np.array([c["x"][0], c["y"][0]])
-    direction = np.array(target[:2]) - start
-    if np.linalg.norm(direction) > 0.0:  # (a target straight above: no arrow)
-        span = max(np.ptp(c["x"]), np.ptp(c["y"]), 1.0)
-        tip = start + 0.35 * span * direction / np.linalg.norm(direction)
-        # A plotted shaft (part of the data limits, so the axes always hold
-        # it), with an arrowhead on top that is never clipped away.
-        ax.plot(
-            [start[0], tip[0]],
-            [start[1], tip[1]],
-            color="tab:orange",
-            lw=2,
-            label=f"towards the target ({target[0]:g}, {target[1]:g}, {target[2]:g}) m",
-        )
-        ax.annotate(
-            "",
-            xy=tuple(tip),
-            xytext=tuple(start),
-            arrowprops={"arrowstyle": "->", "color": "tab:orange", "lw": 2},
-            annotation_clip=False,
-        )
-    ax.set_xlabel("x [m]")
-    ax.set_ylabel("y [m]")
-    ax.set_title("Platform path (cf. Fig. 4)")
-    ax.set_aspect("equal", adjustable="datalim")
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=8, loc="best")
-    fig.tight_layout()
-    return fig
 
 
 def _curves(
@@ -134,9 +86,13 @@ def _per_joint(
     band: Mapping[str, float] | None = None,
     desired: bool = False,
     noise_floor: bool = False,
+    target: Run | None = None,
 ) -> Any:
-    fig, axes = _figure(2, figsize=(7.5, 6.0), sharex=True)
-    for ax, joint in zip(axes[:, 0], ARM_JOINTS, strict=True):
+    rows = 2 if target is None else 3
+    fig, axes = _figure(rows, figsize=(7.5, 3.0 * rows), sharex=True)
+    if target is not None:
+        target_panel(axes[2, 0], target)
+    for ax, joint in zip(axes[:2, 0], ARM_JOINTS, strict=True):
         ax.set_label(joint)
         _curves(ax, runs, joint, series)
         if noise_floor:
@@ -252,17 +208,19 @@ def draw_figures(runs: Mapping[str, Run], target: tuple[float, ...]) -> dict[str
 
     Args:
         runs: Runs by gain-set name (the same platform path).
-        target: Target position [m].
+        target: Target position [m] (the runs' own target, if they carry
+            one, wins).
 
     Returns:
         ``matplotlib.figure.Figure`` objects; each axes is labelled with its
         joint (``Axes.get_label()``: ``"pan"``, ``"tilt"``, and for the
-        torques' start-up panels ``"pan, first 0.3 s"``).
+        torques' start-up panels ``"pan, first 0.3 s"``); a moving target
+        adds the ``"target"`` panel to ``states.png``.
     """
     first = next(iter(runs.values()))
     horizon = first.horizon
     return {
-        "path.png": _path(first, target),
+        "path.png": draw_path(first, target),
         "states.png": _per_joint(
             runs,
             "Desired and actual arm angles (cf. Fig. 5)",
@@ -270,6 +228,7 @@ def draw_figures(runs: Mapping[str, Run], target: tuple[float, ...]) -> dict[str
             lambda r, j: r.columns[j],
             horizon,
             desired=True,
+            target=first if target_moves(first) else None,
         ),
         "torques.png": _torques(runs, horizon),
         "errors.png": _per_joint(

@@ -99,6 +99,31 @@ _JS_PROJECT = """
   return [v.x, v.y, -view.z, viewer.camera.near, viewer.camera.far];
 }
 """
+_JS_GEOMETRY = """
+(path) => {
+  const object = window.__mpNode(path).object;
+  const g = object.geometry;
+  const position = g.attributes ? g.attributes.position : undefined;
+  return {
+    type: g.type,
+    vertices: position ? position.count : null,
+    height: g.parameters && g.parameters.height !== undefined
+      ? g.parameters.height : null,
+  };
+}
+"""
+_JS_AXIS_ENDS = """
+(path) => {
+  // A three.js cylinder's axis is its local y, from -height/2 to +height/2.
+  viewer.scene.updateMatrixWorld(true);
+  const inverse = new MeshCat.THREE.Matrix4().copy(viewer.scene.matrixWorld).invert();
+  const object = window.__mpNode(path).object;
+  const toWorld = inverse.clone().multiply(object.matrixWorld);
+  const half = object.geometry.parameters.height / 2;
+  return [-half, half].map(
+    y => new MeshCat.THREE.Vector3(0, y, 0).applyMatrix4(toWorld).toArray());
+}
+"""
 _JS_TREE = """
 () => {
   const out = [];
@@ -161,6 +186,16 @@ class MeshcatPage:
             p: None if m is None else np.array(m).reshape(4, 4, order="F")
             for p, m in raw.items()
         }
+
+    def geometry(self, path: str) -> dict:
+        """Of the three.js object at ``path`` (``.../<object>``): its geometry's
+        ``type``, number of ``vertices`` and cylinder ``height`` (or None)."""
+        return self.page.evaluate(_JS_GEOMETRY, path)
+
+    def axis_ends(self, path: str) -> np.ndarray:
+        """Both ends of the axis of the cylinder at ``path`` (``.../<object>``),
+        in meshcat's world, shape (2, 3) [m]."""
+        return np.array(self.page.evaluate(_JS_AXIS_ENDS, path))
 
     def project(self, path: str) -> tuple[float, float, float, float, float]:
         """Where the camera projects the origin of node ``path``.
