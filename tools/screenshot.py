@@ -1,10 +1,11 @@
 """Render a screenshot of the real recording of a scenario.
 
 Run: ``.venv/bin/python tools/screenshot.py [time_s]`` for docs/screenshot.png
-(the paper's scenario), or ``tools/screenshot.py --robot tiago --config
-SCENARIO.toml --out docs/screenshot_tiago.png 6`` for another robot (needs
-chromium; see tests/support/browser.py). The robot defaults to the
-scenario's ``[robot] config``.
+(the paper's scenario), ``tools/screenshot.py --robot tiago --out
+docs/screenshot_tiago.png 6`` for TIAGo (on the short drive of
+``HEAD_SCENARIO``, a target 6.7 m away), or ``--config SCENARIO.toml`` for
+any scenario, on its ``[robot] config`` unless ``--robot`` is given. Needs
+chromium; see tests/support/browser.py.
 """
 
 from __future__ import annotations
@@ -23,6 +24,16 @@ sys.path.insert(0, str(ROOT / "tests"))
 from support.browser import open_page  # noqa: E402
 
 OUT = ROOT / "docs" / "screenshot.png"
+#: The scenario of a real robot's screenshot (--robot without --config).
+HEAD_SCENARIO = {
+    "target": {"position": [6.0, 3.0, 1.5]},
+    "platform": {
+        "knot_times": [0.0, 2.0, 4.0, 6.0, 8.0],
+        "right_wheel_speeds": [0.0, 3.0, 3.5, 2.5, 3.0],
+        "left_wheel_speeds": [0.0, 3.0, 2.5, 3.5, 3.0],
+    },
+    "simulation": {"gains": "optimal"},
+}
 READY = ["/meshcat/mobile_pointer/path/<object>", "/meshcat/mobile_pointer/target"]
 
 
@@ -33,7 +44,8 @@ def main() -> None:
     parser.add_argument("--config", help="scenario TOML (default: the paper's)")
     parser.add_argument("--out", type=Path, default=OUT, help="PNG to write")
     args = parser.parse_args()
-    scenario = mp.load_scenario(args.config)
+    head = args.robot not in (None, "paper") and args.config is None
+    scenario = mp.load_scenario(HEAD_SCENARIO if head else args.config)
     robot = mp.load_robot(args.robot or scenario.robot.config)
     run = PointingSimulation(robot, scenario).run(scenario.animation.gains)
     with tempfile.TemporaryDirectory() as folder:

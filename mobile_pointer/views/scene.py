@@ -174,13 +174,13 @@ class PointingScene:
 
         The path's centre goes to the viewer's origin (where meshcat's camera
         looks), the camera behind the path, away from the target, and its far
-        plane (meshcat's default: 100 m) beyond the target. A moving target
-        within 20 m of the path is framed too.
+        plane (meshcat's default: 100 m) beyond the target. A target that
+        stays within 20 m of the path's centre is framed too.
         """
         low, high = self.path_xy.min(axis=0), self.path_xy.max(axis=0)
         centre = 0.5 * (low + high)
         near = np.linalg.norm(self.target_path[:, :2] - centre, axis=1) < 20.0
-        if self.moving and near.all():
+        if near.all():
             low = np.minimum(low, self.target_path[:, :2].min(axis=0))
             high = np.maximum(high, self.target_path[:, :2].max(axis=0))
             centre = 0.5 * (low + high)

@@ -20,12 +20,15 @@ import time
 import urllib.error
 import urllib.request
 import xml.etree.ElementTree as ET
+from pathlib import Path
 
 import numpy as np
 import pytest
 from support.browser import chromium, chromium_missing
 
+import mobile_pointer as mp
 from mobile_pointer.robot import default_urdf_path
+from mobile_pointer.robot.spec import example_robot_data_share
 from mobile_pointer.simulation import PointingSimulation, resolve_scenario
 from mobile_pointer.views.scene import LINK_JOINTS, ROOT
 
@@ -235,9 +238,11 @@ class _View:
     """``mobile-pointer view`` in a subprocess; its output read by threads,
     so every wait has a deadline whatever the process prints (or not)."""
 
-    def __init__(self, tmp_path, port: int) -> None:
+    def __init__(self, tmp_path, port: int, scenario: str = "") -> None:
         config = tmp_path / "short.toml"
-        config.write_text("[simulation]\nduration = 2.0\ngains = 'optimal'\n")
+        config.write_text(
+            f"{scenario}[simulation]\nduration = 2.0\ngains = 'optimal'\n"
+        )
         self.process = subprocess.Popen(
             [
                 *(sys.executable, "-m", "mobile_pointer", "view"),
@@ -421,3 +426,32 @@ def test_restarted_view_gets_its_port_back_after_a_page_load(tmp_path, browser):
         assert _port_of(again.url) == port
     finally:
         assert again.stop() == 0
+
+
+def test_live_view_draws_a_real_robots_meshes_and_camera_ray(tmp_path, browser):
+    """TIAGo live: its head's meshes (as many vertices as the STL files have
+    triangles, times 3) and the camera ray reach the browser."""
+    import struct
+
+    view = _View(tmp_path, _free_port(), '[robot]\nconfig = "tiago"\n')
+    head = {
+        "head_1_link/visual_0": "head_1.stl",
+        "head_2_link/visual_0": "head_2.stl",
+    }
+    try:
+        with browser.open_page(view.url) as live:
+            nodes = [f"{MC}/robot/{node}/<object>" for node in head]
+            live.wait_for([*nodes, f"{MC}/camera_ray/line/<object>"], timeout_s=60.0)
+            assert live.errors == []
+            drawn = [live.geometry(node)["vertices"] for node in nodes]
+    finally:
+        assert view.stop() == 0
+    root = ET.parse(mp.load_robot("tiago").urdf_path).getroot()
+    files = {
+        Path(mesh.get("filename")).name: mesh.get("filename")
+        for mesh in root.iter("mesh")
+    }
+    share = example_robot_data_share()
+    for vertices, name in zip(drawn, head.values(), strict=True):
+        data = (share / files[name].removeprefix("package://")).read_bytes()
+        assert vertices == 3 * struct.unpack("<I", data[80:84])[0], name
