@@ -161,6 +161,22 @@ def _cmd_gains(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _cmd_sweep(args: argparse.Namespace) -> int:
+    from .sweeps import EngineOptions, expand_cases, load_sweep, run_sweep
+    from .sweeps.summary import sweep_summary, sweep_text
+    from .views.sweep_plots import save_sweep_figures
+
+    spec = load_sweep(args.config)  # all checked before any cluster starts
+    cases = expand_cases(spec)
+    options = EngineOptions(args.scheduler, args.workers)
+    outcome = run_sweep(spec, cases, args.out, options)
+    table = outcome.store.read({c.id for c in cases})
+    document = sweep_summary(spec, cases, outcome, table)
+    document["figures"] = [str(p) for p in save_sweep_figures(spec, table, args.out)]
+    _emit(document, args.json, lambda: sweep_text(document))
+    return EXIT_OK
+
+
 def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(  # exits with 2 on bad arguments
         prog="mobile-pointer",
@@ -247,6 +263,16 @@ def _parser() -> argparse.ArgumentParser:
     )
     check.add_argument("--json", action="store_true", help="print JSON only")
     check.set_defaults(handler=_cmd_check)
+
+    sweep = sub.add_parser("sweep", help="many cases on Dask: grids, Monte Carlo")
+    sweep.add_argument("--config", required=True, help="sweep TOML file")
+    sweep.add_argument("--scheduler", default=None, help="tcp://HOST:PORT of a cluster")
+    sweep.add_argument(
+        "--workers", type=_integer(1, 1024), default=None, help="local workers"
+    )
+    sweep.add_argument("--out", default="sweep_results", help="output directory")
+    sweep.add_argument("--json", action="store_true", help="print the summary JSON")
+    sweep.set_defaults(handler=_cmd_sweep)
     return parser
 
 

@@ -1,0 +1,137 @@
+"""Cases of a sweep: the base scenario with each axis' dotted key set.
+
+A case is named by the SHA-256 of the canonical JSON of its *resolved*
+scenario (every default filled, numbers as the scenario stores them) and its
+gain set, so ``rate = 100`` and ``rate = 100.0`` are one case, and a restarted
+sweep recognises the cases it has already stored.
+"""
+
+from __future__ import annotations
+
+import copy
+import hashlib
+import itertools
+import json
+from collections.abc import Iterator
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from ..errors import InvalidInputError
+from ..simulation import resolve_scenario
+
+if TYPE_CHECKING:
+    from .spec import Axis, SweepSpec
+
+__all__ = ["Case", "case_id", "expand_cases", "flat_inputs", "get_dotted", "set_dotted"]
+
+
+def get_dotted(data: dict[str, Any], key: str) -> tuple[bool, Any]:
+    """``(True, value)`` at a dotted key, or ``(False, what is valid there)``."""
+    node: Any = data
+    for depth, part in enumerate(key.split(".")):
+        if not isinstance(node, dict) or part not in node:
+            where = ".".join(key.split(".")[:depth]) or "the scenario"
+            valid = sorted(node) if isinstance(node, dict) else []
+            return False, f"valid in {where}: {valid}"
+        node = node[part]
+    return True, node
+
+
+def set_dotted(data: dict[str, Any], key: str, value: Any) -> dict[str, Any]:
+    """A deep copy of ``data`` with the dotted key set to ``value``."""
+    out = copy.deepcopy(data)
+    node = out
+    *parents, last = key.split(".")
+    for part in parents:
+        node = node.setdefault(part, {})
+    node[last] = value
+    return out
+
+
+def case_id(resolved: dict[str, Any], gains: str, gains_only: bool) -> str:
+    """SHA-256 (hex) of the canonical JSON of a resolved scenario and gain set."""
+    text = json.dumps(
+        {"scenario": resolved, "gains": gains, "gains_only": gains_only},
+        sort_keys=True,
+        separators=(",", ":"),
+    )
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+def flat_inputs(axes: tuple[Axis, ...], scenario: dict[str, Any]) -> dict[str, Any]:
+    """The axes' values in a scenario, one column per component (``key[k]``)."""
+    out: dict[str, Any] = {}
+    for axis in axes:
+        value = get_dotted(scenario, axis.key)[1]
+        if isinstance(value, list):
+            out.update({f"{axis.key}[{k}]": v for k, v in enumerate(value)})
+        else:
+            out[axis.key] = value
+    return out
+
+
+@dataclass(frozen=True)
+class Case:
+    """One case.
+
+    Attributes:
+        index: Its place in the sweep (0-based).
+        id: :func:`case_id`.
+        gains: The gain set.
+        scenario: The resolved scenario as nested tables, or the unresolved
+            mapping if it does not resolve (then ``error`` says why).
+        inputs: The axes' values (:func:`flat_inputs`).
+        error: Why the case cannot run (a random draw out of range), or "".
+    """
+
+    index: int
+    id: str
+    gains: str
+    scenario: dict[str, Any]
+    inputs: dict[str, Any]
+    error: str = ""
+
+
+def _draw(axis: Axis, rng: np.random.Generator) -> Any:
+    if axis.kind == "choice":
+        return axis.data[int(rng.integers(len(axis.data)))]
+    first, second = (np.asarray(v, dtype=float) for v in axis.data)
+    if axis.kind == "uniform":
+        value = rng.uniform(first, second)
+    else:
+        value = rng.normal(first, second)
+    return value.tolist()
+
+
+def _settings(spec: SweepSpec) -> Iterator[dict[str, Any]]:
+    """Each case's axis values: grid points in order, ``samples`` draws each."""
+    rng = np.random.default_rng(spec.seed)
+    grid = spec.grid_axes
+    for point in itertools.product(*(a.data for a in grid)):
+        values = dict(zip((a.key for a in grid), point, strict=True))
+        for _ in range(spec.samples if spec.random_axes else 1):
+            yield {**values, **{a.key: _draw(a, rng) for a in spec.random_axes}}
+
+
+def expand_cases(spec: SweepSpec) -> list[Case]:
+    """Every case of a sweep, in a reproducible order (the seed fixes the draws).
+
+    Gain sets vary fastest: each gain set runs on the same draws.
+    """
+    cases: list[Case] = []
+    for settings in _settings(spec):
+        data = spec.base
+        for key, value in settings.items():
+            data = set_dotted(data, key, value)
+        error = ""
+        try:
+            data = resolve_scenario(data, spec.source).as_dict()
+        except InvalidInputError as exc:
+            error = f"{type(exc).__name__}: {exc}"
+        inputs = flat_inputs(spec.axes, data)
+        for gains in spec.gains:
+            ident = case_id(data, gains, spec.gains_only)
+            cases.append(Case(len(cases), ident, gains, data, inputs, error))
+    return cases

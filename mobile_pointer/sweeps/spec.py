@@ -1,0 +1,306 @@
+"""The sweep file: a base scenario and axes over its dotted keys, checked whole.
+
+Everything is checked before any case runs or any cluster starts: unknown
+keys, axes over keys the scenario does not have (one case is resolved per
+value or range end, so the scenario's own bounds apply), ranges with
+``low > high``, ``samples <= 0`` and a missing base file. The error names the
+sweep file's key, e.g. ``axis[1].uniform``.
+"""
+
+from __future__ import annotations
+
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from ..errors import InvalidInputError, ScenarioError, ScenarioFileError
+from ..simulation import GAIN_CHOICES, load_scenario, resolve_scenario
+from .cases import get_dotted, set_dotted
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover
+    import tomli as tomllib
+
+__all__ = [
+    "AXIS_KINDS",
+    "MAX_CASES",
+    "Axis",
+    "SweepFileError",
+    "SweepSpec",
+    "load_sweep",
+]
+
+#: How an axis gives its values: a grid (``values``) or random draws.
+AXIS_KINDS = ("values", "uniform", "normal", "choice")
+#: Most cases one sweep may hold.
+MAX_CASES = 1_000_000
+_TOP_KEYS = ("base", "samples", "seed", "gains", "gains_only", "batch", "axis")
+_GAIN_SETS = tuple(g for g in GAIN_CHOICES if g not in ("both", "all"))
+
+
+class SweepFileError(ScenarioError):
+    """A sweep file holds an unknown key or a bad value (the key is named)."""
+
+
+@dataclass(frozen=True)
+class Axis:
+    """One axis of a sweep.
+
+    Attributes:
+        key: The scenario key, dotted (``"controller.rate"``).
+        kind: One of ``AXIS_KINDS``.
+        data: ``values``/``choice``: the values; ``uniform``: ``(lows,
+            highs)``; ``normal``: ``(means, standard deviations)``.
+    """
+
+    key: str
+    kind: str
+    data: tuple[Any, ...]
+
+    @property
+    def random(self) -> bool:
+        """Whether the axis is drawn (``samples`` times per grid point)."""
+        return self.kind != "values"
+
+
+@dataclass(frozen=True)
+class SweepSpec:
+    """A checked sweep file.
+
+    Attributes:
+        base: The base scenario, resolved and as nested tables.
+        source: Where relative paths of the base start (its file), or None.
+        axes: The axes, in file order.
+        samples: Draws of the random axes per grid point.
+        seed: Seed of the draws.
+        gains: Gain sets; each case runs one (a grid over them).
+        gains_only: Design the gains without simulating.
+        batch: Cases per engine task, or None to choose.
+        path: The sweep file.
+    """
+
+    base: dict[str, Any]
+    source: str | None
+    axes: tuple[Axis, ...]
+    samples: int = 1
+    seed: int = 0
+    gains: tuple[str, ...] = ("optimal",)
+    gains_only: bool = False
+    batch: int | None = None
+    path: str | None = None
+
+    @property
+    def grid_axes(self) -> tuple[Axis, ...]:
+        """The axes that multiply (``values``)."""
+        return tuple(a for a in self.axes if not a.random)
+
+    @property
+    def random_axes(self) -> tuple[Axis, ...]:
+        """The axes drawn ``samples`` times per grid point."""
+        return tuple(a for a in self.axes if a.random)
+
+
+def _integer(data: dict[str, Any], name: str, default: int, low: int, high: int) -> int:
+    value = data.get(name, default)
+    if (
+        isinstance(value, bool)
+        or not isinstance(value, int)
+        or not low <= value <= high
+    ):
+        raise SweepFileError(name, value, f"an integer in [{low}, {high}]")
+    return value
+
+
+def _base(data: dict[str, Any], folder: Path) -> tuple[dict[str, Any], str | None]:
+    """The base: a file (relative to the sweep file), a table, or the paper's."""
+    base = data.get("base")
+    try:
+        if base is None:
+            return load_scenario(None).as_dict(), None
+        if isinstance(base, dict):
+            return resolve_scenario(base, str(folder / "sweep")).as_dict(), str(
+                folder / "sweep"
+            )
+        if not isinstance(base, str) or not base:
+            raise SweepFileError("base", base, "a scenario file or a table of sections")
+        path = folder / base
+        if not path.is_file():
+            raise SweepFileError(
+                "base", base, "an existing scenario TOML file", f"{path} not found"
+            )
+        return load_scenario(path).as_dict(), str(path)
+    except SweepFileError:
+        raise
+    except ScenarioFileError as exc:
+        raise SweepFileError("base", exc.value, exc.valid, exc.detail) from None
+    except ScenarioError as exc:
+        raise SweepFileError(
+            f"base.{exc.name}", exc.value, exc.valid, exc.detail
+        ) from None
+
+
+def _check_value(
+    base: dict[str, Any], source: str | None, key: str, value: Any, where: str
+) -> None:
+    """Resolve the base with ``key = value``; a bad value is named by ``where``."""
+    try:
+        resolve_scenario(set_dotted(base, key, value), source)
+    except InvalidInputError as exc:
+        raise SweepFileError(
+            where, value, exc.valid, f"{exc.name}: {exc.detail}".rstrip(": ")
+        ) from None
+
+
+def _pair(axis: dict[str, Any], kind: str, where: str, shape: Any) -> tuple[Any, Any]:
+    pair = axis[kind]
+    if not isinstance(pair, list) or len(pair) != 2:
+        raise SweepFileError(
+            where, pair, f"[{'lows, highs' if kind == 'uniform' else 'means, stds'}]"
+        )
+    first, second = pair
+    if isinstance(shape, list):
+        ok = all(isinstance(p, list) and len(p) == len(shape) for p in pair)
+        values = [*first, *second] if ok else []
+    else:
+        ok = not any(isinstance(p, (list, dict)) for p in pair)
+        values = list(pair)
+    if not ok or any(
+        isinstance(v, bool) or not isinstance(v, (int, float)) for v in values
+    ):
+        want = (
+            f"{len(shape)} numbers each" if isinstance(shape, list) else "two numbers"
+        )
+        raise SweepFileError(
+            where,
+            pair,
+            f"[{'low, high' if kind == 'uniform' else 'mean, std'}] of {want}",
+        )
+    lows = first if isinstance(first, list) else [first]
+    highs = second if isinstance(second, list) else [second]
+    if kind == "uniform" and any(lo > hi for lo, hi in zip(lows, highs, strict=True)):
+        raise SweepFileError(
+            where, pair, "lows <= highs, component by component", "low > high"
+        )
+    if kind == "normal" and any(s < 0 for s in highs):
+        raise SweepFileError(where, pair, "standard deviations >= 0")
+    return first, second
+
+
+def _axis(index: int, axis: Any, base: dict[str, Any], source: str | None) -> Axis:
+    where = f"axis[{index}]"
+    if not isinstance(axis, dict):
+        raise SweepFileError(
+            where, axis, "a table with `key` and one of " + ", ".join(AXIS_KINDS)
+        )
+    unknown = sorted(set(axis) - {"key", *AXIS_KINDS})
+    if unknown:
+        raise SweepFileError(
+            f"{where}.{unknown[0]}",
+            axis[unknown[0]],
+            f"a known key; valid here: {['key', *AXIS_KINDS]}",
+            "unknown key",
+        )
+    key = axis.get("key")
+    kinds = [k for k in AXIS_KINDS if k in axis]
+    if not isinstance(key, str) or not key:
+        raise SweepFileError(
+            f"{where}.key", key, "a dotted scenario key, e.g. 'controller.rate'"
+        )
+    if len(kinds) != 1:
+        raise SweepFileError(where, sorted(axis), f"exactly one of {list(AXIS_KINDS)}")
+    found, shape = get_dotted(base, key)
+    if not found or isinstance(shape, dict):
+        raise SweepFileError(
+            f"{where}.key", key, f"a scenario key (not a table); {shape}", "no such key"
+        )
+    kind = kinds[0]
+    if kind in ("values", "choice"):
+        values = axis[kind]
+        if not isinstance(values, list) or not values:
+            raise SweepFileError(
+                f"{where}.{kind}", values, "a non-empty list of values"
+            )
+        for j, value in enumerate(values):
+            _check_value(base, source, key, value, f"{where}.{kind}[{j}]")
+        return Axis(key, kind, tuple(values))
+    first, second = _pair(axis, kind, f"{where}.{kind}", shape)
+    for j, value in enumerate((first, second) if kind == "uniform" else (first,)):
+        _check_value(base, source, key, value, f"{where}.{kind}[{j}]")
+    return Axis(key, kind, (first, second))
+
+
+def parse_sweep(
+    data: dict[str, Any], folder: Path, path: str | None = None
+) -> SweepSpec:
+    """Check a parsed sweep file (see the module docstring).
+
+    Raises:
+        SweepFileError: Naming the key at fault.
+    """
+    unknown = sorted(set(data) - set(_TOP_KEYS))
+    if unknown:
+        raise SweepFileError(
+            unknown[0],
+            data[unknown[0]],
+            f"a known key; valid: {list(_TOP_KEYS)}",
+            "unknown key",
+        )
+    samples = _integer(data, "samples", 1, 1, MAX_CASES)
+    seed = _integer(data, "seed", 0, 0, 2**32 - 1)
+    batch = _integer(data, "batch", 0, 0, 10_000) or None
+    gains = data.get("gains", "optimal")
+    gains = [gains] if isinstance(gains, str) else gains
+    if (
+        not isinstance(gains, list)
+        or not gains
+        or any(g not in _GAIN_SETS for g in gains)
+    ):
+        raise SweepFileError(
+            "gains", data.get("gains"), f"one or a list of {list(_GAIN_SETS)}"
+        )
+    gains_only = data.get("gains_only", False)
+    if not isinstance(gains_only, bool):
+        raise SweepFileError("gains_only", gains_only, "true or false")
+    base, source = _base(data, folder)
+    axes_data = data.get("axis", [])
+    if not isinstance(axes_data, list):
+        raise SweepFileError("axis", axes_data, "an array of tables [[axis]]")
+    axes = tuple(_axis(i, a, base, source) for i, a in enumerate(axes_data))
+    keys = [a.key for a in axes]
+    for i, key in enumerate(keys):
+        if key in keys[:i]:
+            raise SweepFileError(f"axis[{i}].key", key, "a key no other axis varies")
+    spec = SweepSpec(
+        base, source, axes, samples, seed, tuple(gains), gains_only, batch, path
+    )
+    count = len(spec.gains) * (samples if spec.random_axes else 1)
+    for axis in spec.grid_axes:
+        count *= len(axis.data)
+    if count > MAX_CASES:
+        raise SweepFileError(
+            "samples", samples, f"at most {MAX_CASES} cases in all", f"{count} cases"
+        )
+    return spec
+
+
+def load_sweep(path: str | Path) -> SweepSpec:
+    """Read and check a sweep file (TOML).
+
+    Raises:
+        ScenarioFileError: If the file is missing or not TOML.
+        SweepFileError: For a bad key or value, naming it.
+    """
+    path = Path(path)
+    try:
+        data = tomllib.loads(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise ScenarioFileError(
+            "sweep file", str(path), "an existing TOML file"
+        ) from None
+    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError) as exc:
+        raise ScenarioFileError(
+            "sweep file", str(path), "a readable TOML file", str(exc)
+        ) from None
+    return parse_sweep(data, path.parent, str(path))
