@@ -115,6 +115,7 @@ def run_case(task: dict[str, Any]) -> dict[str, Any]:
         "case_id": task["id"],
         "gains": task["gains"],
         **task["inputs"],
+        "error": None,
     }
     try:
         if task["error"]:
