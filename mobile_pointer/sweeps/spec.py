@@ -154,38 +154,25 @@ def _check_value(
 
 
 def _pair(axis: dict[str, Any], kind: str, where: str, shape: Any) -> tuple[Any, Any]:
+    """``[lows, highs]`` (uniform) or ``[means, stds]`` (normal), checked."""
     pair = axis[kind]
-    if not isinstance(pair, list) or len(pair) != 2:
-        raise SweepFileError(
-            where, pair, f"[{'lows, highs' if kind == 'uniform' else 'means, stds'}]"
-        )
-    first, second = pair
-    if isinstance(shape, list):
-        ok = all(isinstance(p, list) and len(p) == len(shape) for p in pair)
-        values = [*first, *second] if ok else []
-    else:
-        ok = not any(isinstance(p, (list, dict)) for p in pair)
-        values = list(pair)
-    if not ok or any(
-        isinstance(v, bool) or not isinstance(v, (int, float)) for v in values
+    names = "low, high" if kind == "uniform" else "mean, std"
+    size = len(shape) if isinstance(shape, list) else 0
+    want = f"[{names}], each a list of {size} numbers" if size else f"[{names}]"
+    parts = [p if size else [p] for p in pair] if isinstance(pair, list) else []
+    if len(parts) != 2 or not all(
+        isinstance(p, list)
+        and len(p) == max(size, 1)
+        and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in p)
+        for p in parts
     ):
-        want = (
-            f"{len(shape)} numbers each" if isinstance(shape, list) else "two numbers"
-        )
-        raise SweepFileError(
-            where,
-            pair,
-            f"[{'low, high' if kind == 'uniform' else 'mean, std'}] of {want}",
-        )
-    lows = first if isinstance(first, list) else [first]
-    highs = second if isinstance(second, list) else [second]
+        raise SweepFileError(where, pair, want)
+    lows, highs = parts
     if kind == "uniform" and any(lo > hi for lo, hi in zip(lows, highs, strict=True)):
-        raise SweepFileError(
-            where, pair, "lows <= highs, component by component", "low > high"
-        )
+        raise SweepFileError(where, pair, "low <= high in each component", "low > high")
     if kind == "normal" and any(s < 0 for s in highs):
         raise SweepFileError(where, pair, "standard deviations >= 0")
-    return first, second
+    return pair[0], pair[1]
 
 
 def _axis(index: int, axis: Any, base: dict[str, Any], source: str | None) -> Axis:

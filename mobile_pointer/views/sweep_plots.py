@@ -84,17 +84,17 @@ def _heat(spec: SweepSpec, table: pa.Table, path: Path) -> Path:
     ux, uy = np.unique(xs), np.unique(ys)
     if spec.gains_only:
         maps = [
-            ("kp.pan", "K_p pan [1/s²]", np.nanmean),
-            ("kv.pan", "K_v pan [1/s]", np.nanmean),
+            ("kp.pan", "K_p pan [1/s²]"),
+            ("kv.pan", "K_v pan [1/s]"),
         ]
     else:
         maps = [
-            ("tolerance_met_at_tf", "fraction meeting e_max at t_f", None),
-            ("max_error_after_tf", "worst max |e| after t_f [rad]", None),
+            ("tolerance_met_at_tf", "fraction meeting e_max at t_f"),
+            ("max_error_after_tf", "worst max |e| after t_f [rad]"),
         ]
     met = np.array([bool(v) for v in table.column("tolerance_met_at_tf").to_pylist()])
     figure = Figure(figsize=(11, 4.2), layout="constrained")
-    for ax, (metric, title, _) in zip(figure.subplots(1, 2), maps, strict=True):
+    for ax, (metric, title) in zip(figure.subplots(1, 2), maps, strict=True):
         grid = np.full((uy.size, ux.size), np.nan)
         failed = np.zeros_like(grid, dtype=bool)
         values = (
