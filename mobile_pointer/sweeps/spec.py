@@ -59,10 +59,7 @@ class Axis:
     kind: str
     data: tuple[Any, ...]
 
-    @property
-    def random(self) -> bool:
-        """Whether the axis is drawn (``samples`` times per grid point)."""
-        return self.kind != "values"
+    random = property(lambda self: self.kind != "values", doc="Drawn at random.")
 
 
 @dataclass(frozen=True)
@@ -175,7 +172,7 @@ def _pair(axis: dict[str, Any], kind: str, where: str, shape: Any) -> tuple[Any,
     return pair[0], pair[1]
 
 
-def _axis(index: int, axis: Any, base: dict[str, Any], source: str | None) -> Axis:
+def _axis(index: int, axis: Any, base: dict[str, Any]) -> Axis:
     where = f"axis[{index}]"
     if not isinstance(axis, dict):
         raise SweepFileError(
@@ -209,23 +206,31 @@ def _axis(index: int, axis: Any, base: dict[str, Any], source: str | None) -> Ax
             raise SweepFileError(
                 f"{where}.{kind}", values, "a non-empty list of values"
             )
-        for j, value in enumerate(values):
-            _check_value(base, source, key, value, f"{where}.{kind}[{j}]")
         return Axis(key, kind, tuple(values))
-    first, second = _pair(axis, kind, f"{where}.{kind}", shape)
-    for j, value in enumerate((first, second) if kind == "uniform" else (first,)):
-        _check_value(base, source, key, value, f"{where}.{kind}[{j}]")
-    return Axis(key, kind, (first, second))
+    return Axis(key, kind, _pair(axis, kind, f"{where}.{kind}", shape))
+
+
+def _check_axes(
+    axes: tuple[Axis, ...], base: dict[str, Any], source: str | None
+) -> None:
+    """Resolve one case per value (range ends, mean), the other axes at their first.
+
+    Keys that depend on each other (``controller.latency`` needs
+    ``controller.rate > 0``) are so checked together.
+    """
+    for i, axis in enumerate(axes):
+        data = base
+        for other in axes[:i] + axes[i + 1 :]:
+            data = set_dotted(data, other.key, other.data[0])
+        ends = axis.data if axis.kind != "normal" else axis.data[:1]
+        for j, value in enumerate(ends):
+            _check_value(data, source, axis.key, value, f"axis[{i}].{axis.kind}[{j}]")
 
 
 def parse_sweep(
     data: dict[str, Any], folder: Path, path: str | None = None
 ) -> SweepSpec:
-    """Check a parsed sweep file (see the module docstring).
-
-    Raises:
-        SweepFileError: Naming the key at fault.
-    """
+    """Check a parsed sweep file; raises :class:`SweepFileError` naming the key."""
     unknown = sorted(set(data) - set(_TOP_KEYS))
     if unknown:
         raise SweepFileError(
@@ -254,7 +259,8 @@ def parse_sweep(
     axes_data = data.get("axis", [])
     if not isinstance(axes_data, list):
         raise SweepFileError("axis", axes_data, "an array of tables [[axis]]")
-    axes = tuple(_axis(i, a, base, source) for i, a in enumerate(axes_data))
+    axes = tuple(_axis(i, a, base) for i, a in enumerate(axes_data))
+    _check_axes(axes, base, source)
     keys = [a.key for a in axes]
     for i, key in enumerate(keys):
         if key in keys[:i]:
