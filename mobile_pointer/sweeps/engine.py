@@ -65,6 +65,8 @@ class SweepOutcome:
         scheduler: The scheduler's address.
         dashboard: The dashboard's link ("" if none).
         wall_time_s: Time from the cluster's start to the last chunk [s].
+        startup_s: Time to start (or reach) the cluster [s].
+        batches: Rows of each chunk written.
     """
 
     store: ResultStore
@@ -74,6 +76,7 @@ class SweepOutcome:
     scheduler: str = ""
     dashboard: str = ""
     wall_time_s: float = 0.0
+    startup_s: float = 0.0
     batches: list[int] = field(default_factory=list)
 
 
@@ -176,6 +179,7 @@ def run_sweep(
         return outcome
     start = time.perf_counter()
     client, cluster = _client(options)
+    outcome.startup_s = time.perf_counter() - start
     try:
         outcome.scheduler = client.scheduler.address
         outcome.dashboard = client.dashboard_link or ""
