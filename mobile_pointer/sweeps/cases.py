@@ -102,7 +102,7 @@ def _draw(axis: Axis, rng: np.random.Generator) -> Any:
         value = rng.uniform(first, second)
     else:
         value = rng.normal(first, second)
-    return value.tolist()
+    return np.asarray(value).tolist()
 
 
 def _settings(spec: SweepSpec) -> Iterator[dict[str, Any]]:

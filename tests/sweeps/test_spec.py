@@ -155,3 +155,26 @@ def test_gains_only_rows_are_the_designed_gains(tmp_path: Path) -> None:
     assert rows[0]["kp.pan"] != rows[1]["kp.pan"]
     assert all(row["error"] is None for row in rows)
     json.dumps(rows)
+
+
+def test_scalar_and_normal_and_choice_axes(tmp_path: Path) -> None:
+    text = """
+samples = 400
+[[axis]]
+key = "model_error.payload_mass"
+uniform = [0.5, 2.0]
+[[axis]]
+key = "sensors.seed"
+choice = [1, 2, 3]
+[[axis]]
+key = "model_error.payload_distance"
+normal = [0.3, 0.01]
+"""
+    cases = expand_cases(load_sweep(write(tmp_path / "s.toml", text)))
+    mass = np.array([c.inputs["model_error.payload_mass"] for c in cases])
+    distance = np.array([c.inputs["model_error.payload_distance"] for c in cases])
+    assert 0.5 <= mass.min() and mass.max() <= 2.0
+    assert {c.inputs["sensors.seed"] for c in cases} == {1, 2, 3}
+    # sample mean and deviation of 400 normal draws: within 5 standard errors
+    assert abs(distance.mean() - 0.3) < 5 * 0.01 / np.sqrt(400)
+    assert abs(distance.std() - 0.01) < 5 * 0.01 / np.sqrt(2 * 400)
