@@ -118,7 +118,9 @@ def _heat(spec: SweepSpec, table: pa.Table, path: Path) -> Path:
         for i in range(uy.size):
             for j in range(ux.size):
                 text = "failed" if failed[i, j] else f"{grid[i, j]:.2g}"
-                ax.text(j, i, text, ha="center", va="center", fontsize=7, color="w")
+                light = bool(image.norm(shown[i, j]) > 0.6)  # yellow cells
+                ink = "k" if light else "w"
+                ax.text(j, i, text, ha="center", va="center", fontsize=7, color=ink)
         ax.set_xticks(range(ux.size), [f"{v:g}" for v in ux])
         ax.set_yticks(range(uy.size), [f"{v:g}" for v in uy])
         ax.set_xlabel(xlabel)
