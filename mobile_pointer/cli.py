@@ -16,7 +16,7 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
-from . import __version__
+from .cli_parser import ROBOTS, build_parser
 from .errors import (
     MAX_VALUE_TEXT,
     InvalidInputError,
@@ -30,29 +30,6 @@ __all__ = ["main"]
 
 LOG = logging.getLogger("mobile_pointer")
 EXIT_OK, EXIT_FAILURE, EXIT_BAD_INPUT = 0, 1, 2
-#: Robots known by name; any other ``--robot`` is a config TOML file.
-ROBOTS = ("paper", "tiago", "pr2")
-ROBOT_HELP = (
-    "paper|tiago|pr2|FILE.toml: the robot (default: the scenario's robot.config, "
-    "'paper')"
-)
-
-
-def _integer(low: int, high: int | None = None) -> Callable[[str], int]:
-    """Type for argparse: an integer in low..high (exit code 2 otherwise)."""
-
-    def parse(text: str) -> int:
-        try:
-            value = int(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
-        if high is None and value < low:
-            raise argparse.ArgumentTypeError(f"{value} is not >= {low}")
-        if high is not None and not low <= value <= high:
-            raise argparse.ArgumentTypeError(f"{value} is not in {low}..{high}")
-        return value
-
-    return parse
 
 
 def _emit(document: dict[str, Any], as_json: bool, text: Callable[[], str]) -> None:
@@ -197,108 +174,6 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
-def _parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(  # exits with 2 on bad arguments
-        prog="mobile-pointer",
-        description="Pan/tilt pointing on a mobile robot (Gomes & Ferreira), "
-        "checked against Pinocchio.",
-    )
-    parser.add_argument("-v", "--verbose", action="store_true", help="log progress")
-    parser.add_argument(
-        "--version", action="version", version=f"mobile-pointer {__version__}"
-    )
-    sub = parser.add_subparsers(dest="command", required=True)
-
-    from .simulation import GAIN_CHOICES
-
-    simulate = sub.add_parser(
-        "simulate",
-        help="run a scenario (default: the "
-        "paper's) and write results, figures, animation",
-    )
-    simulate.add_argument("--config", default=None, help="scenario TOML file")
-    simulate.add_argument(
-        "--gains",
-        choices=GAIN_CHOICES,
-        default=None,
-        help="gain sets to simulate (default: the scenario's, "
-        "'both' = optimal and riccati)",
-    )
-    simulate.add_argument(
-        "--out", default="results", help="output directory (default: results/)"
-    )
-    simulate.add_argument(
-        "--urdf", default=None, help="URDF file (default: the package's)"
-    )
-    simulate.add_argument("--robot", default=None, help=ROBOT_HELP)
-    simulate.add_argument(
-        "--json", action="store_true", help="print the summary JSON on stdout"
-    )
-    simulate.set_defaults(handler=_cmd_simulate)
-
-    from .control import GAIN_SETS
-
-    view = sub.add_parser(
-        "view", help="live meshcat view in a browser (server on 127.0.0.1 only)"
-    )
-    view.add_argument("--config", default=None, help="scenario TOML file")
-    view.add_argument(
-        "--gains",
-        choices=GAIN_SETS,
-        default=None,
-        help="gain set to show (default: the scenario's animation.gains)",
-    )
-    view.add_argument(
-        "--port",
-        type=_integer(1024, 65535),
-        default=7000,
-        help="web port (default 7000; the next free one if taken)",
-    )
-    view.add_argument("--urdf", default=None, help="URDF file (default: the package's)")
-    view.add_argument("--robot", default=None, help=ROBOT_HELP)
-    view.set_defaults(handler=_cmd_view)
-
-    gains = sub.add_parser("gains", help="Table 3, computed: optimal and Riccati gains")
-    gains.add_argument("--config", default=None, help="scenario TOML file")
-    gains.add_argument("--json", action="store_true", help="print JSON only")
-    gains.add_argument("--robot", default=None, help=ROBOT_HELP)
-    gains.set_defaults(handler=_cmd_gains)
-
-    check = sub.add_parser(
-        "check",
-        help="dynamics cross-check: Pinocchio vs the "
-        "hand-derived model vs the paper as printed",
-    )
-    from .paper.check import MAX_SAMPLES
-
-    check.add_argument(
-        "--samples",
-        type=_integer(1, MAX_SAMPLES),
-        default=1000,
-        help=f"number of random states, 1..{MAX_SAMPLES} (default 1000; "
-        "the most takes about 10 s)",
-    )
-    check.add_argument(
-        "--seed", type=_integer(0), default=0, help="random seed, >= 0 (default 0)"
-    )
-    check.add_argument(
-        "--urdf", default=None, help="URDF file (default: the package's)"
-    )
-    check.add_argument("--json", action="store_true", help="print JSON only")
-    check.set_defaults(handler=_cmd_check)
-
-    sweep = sub.add_parser("sweep", help="many cases on Dask: grids, Monte Carlo")
-    sweep.add_argument("--config", required=True, help="sweep TOML file")
-    sweep.add_argument("--scheduler", default=None, help="tcp://HOST:PORT of a cluster")
-    sweep.add_argument(
-        "--workers", type=_integer(1, 1024), default=None, help="local workers"
-    )
-    sweep.add_argument("--out", default="sweep_results", help="output directory")
-    sweep.add_argument("--json", action="store_true", help="print the summary JSON")
-    sweep.set_defaults(handler=_cmd_sweep)
-    return parser
-
-
 def _message(exc: MobilePointerError) -> str:
     """The error in the command line's terms: files and folders by option."""
     options = {ScenarioFileError: "--config", OutputFolderError: "--out"}
@@ -314,7 +189,15 @@ def _message(exc: MobilePointerError) -> str:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; return its exit code."""
-    args = _parser().parse_args(argv)
+    args = build_parser(
+        {
+            "simulate": _cmd_simulate,
+            "view": _cmd_view,
+            "gains": _cmd_gains,
+            "check": _cmd_check,
+            "sweep": _cmd_sweep,
+        }
+    ).parse_args(argv)
     logging.basicConfig(
         level=logging.INFO if args.verbose else logging.WARNING,
         format="%(message)s",

@@ -102,9 +102,10 @@ def _gains_row(report: dict[str, Any], name: str, scenario: Any) -> dict[str, An
     return row
 
 
-@lru_cache(maxsize=1)
-def _robot() -> Robot:
-    return load_robot()
+@lru_cache(maxsize=4)
+def _robot(config: str) -> Robot:
+    """The scenario's robot (``robot.config``), loaded once per worker."""
+    return load_robot(config)
 
 
 def run_case(task: dict[str, Any]) -> dict[str, Any]:
@@ -126,7 +127,9 @@ def run_case(task: dict[str, Any]) -> dict[str, Any]:
         else:
             row.update(
                 case_row(
-                    PointingSimulation(_robot(), scenario).run(task["gains"]).summary()
+                    PointingSimulation(_robot(scenario.robot.config), scenario)
+                    .run(task["gains"])
+                    .summary()
                 )
             )
     except Exception as exc:  # a failing case is a row, never a failed sweep
