@@ -1,0 +1,240 @@
+"""The README's examples and docs/robots.md quote what the code computes.
+
+The expected values come from elsewhere than the summary under test: joint
+limits straight from the URDF (yourdfpy), peaks from the sampled columns,
+wheel speeds from the platform's speed and yaw rate.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yourdfpy
+
+import mobile_pointer as mp
+from mobile_pointer.robot.spec import load_spec
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover
+    import tomli as tomllib
+
+ROOT = Path(__file__).resolve().parents[1]
+README = (ROOT / "README.md").read_text()
+ROBOTS = (ROOT / "docs" / "robots.md").read_text()
+MINUS = "\u2212"
+NUMBER = r"[\u2212-]?\d+(?:\.\d+)?(?:e[\u2212-]?\d+)?"
+
+
+def _numbers(cell: str) -> list[str]:
+    return re.findall(NUMBER, cell)
+
+
+def _value(text: str) -> float:
+    return float(text.replace(MINUS, "-"))
+
+
+def _half_last_digit(text: str) -> float:
+    """Half a unit in the last printed digit, exponent included."""
+    mantissa, _, exponent = text.replace(MINUS, "-").partition("e")
+    decimals = len(mantissa.split(".")[1]) if "." in mantissa else 0
+    return 0.5 * 10.0 ** (int(exponent or 0) - decimals)
+
+
+def _close(text: str, expected: float) -> bool:
+    return abs(_value(text) - expected) <= _half_last_digit(text) * (1 + 1e-9)
+
+
+def _table(heading: str) -> dict[str, list[str]]:
+    """Rows of the first table after a heading: first cell -> other cells."""
+    section = ROBOTS[ROBOTS.index(heading) :]
+    rows = re.findall(r"^\|(.*)\|$", section.split("\n## ")[0], re.M)
+    cells = [[c.strip() for c in row.split("|")] for row in rows[2:]]
+    return {row[0]: row[1:] for row in cells}
+
+
+def _urdf(name: str) -> tuple[yourdfpy.URDF, object]:
+    spec = load_spec(name)
+    urdf = yourdfpy.URDF.load(
+        str(spec.urdf), build_scene_graph=False, load_meshes=False
+    )
+    return urdf, spec
+
+
+def _wheels(name: str) -> tuple[float, float, float | None]:
+    """R_w, b and the wheel speed limit: from the URDF, else the config."""
+    urdf, spec = _urdf(name)
+    if not spec.wheels:
+        config = tomllib.loads(
+            (ROOT / f"mobile_pointer/robot/configs/{name}.toml").read_text()
+        )
+        return config["wheel_radius"], config["track"], None
+    left, right = (urdf.joint_map[j] for j in spec.wheels)
+    link = urdf.link_map[left.child]
+    radius = next(
+        v.geometry.cylinder.radius
+        for v in link.collisions + link.visuals
+        if v.geometry.cylinder
+    )
+    track = abs(left.origin[1, 3] - right.origin[1, 3])
+    return radius, track, min(left.limit.velocity, right.limit.velocity)
+
+
+def test_robot_limits_are_the_urdfs():
+    table = _table("## TIAGo and PR2 as their URDFs have them")
+    for column, name in enumerate(("tiago", "pr2")):
+        urdf, spec = _urdf(name)
+        for joint, key in (("pan", spec.pan_joint), ("tilt", spec.tilt_joint)):
+            limit = urdf.joint_map[key].limit
+            low, high = _numbers(table[f"{joint} range [rad]"][column])
+            assert _close(low, limit.lower) and _close(high, limit.upper), key
+            (effort,) = _numbers(table[f"{joint} effort [N·m]"][column])
+            (velocity,) = _numbers(table[f"{joint} velocity [rad/s]"][column])
+            assert _close(effort, limit.effort) and _close(velocity, limit.velocity)
+        radius, track, wheel_limit = _wheels(name)
+        assert _close(table["wheel radius R_w [m]"][column], radius)
+        assert _close(table["track b [m]"][column], track)
+        quoted = table["wheel speed limit [rad/s]"][column]
+        assert (
+            (quoted == "none") if wheel_limit is None else _close(quoted, wheel_limit)
+        )
+
+
+@pytest.fixture(scope="module")
+def head_runs():
+    runs = {}
+    for name in ("tiago", "pr2"):
+        scenario = mp.load_scenario(ROOT / "examples" / f"{name}.toml")
+        robot = mp.load_robot(scenario.robot.config)
+        runs[name] = mp.simulate(robot, scenario, gains="optimal")
+    return runs
+
+
+def test_example_peaks_in_robots_md_are_recomputed(head_runs):
+    table = _table("## The example scenarios against those limits")
+    limits = _table("## TIAGo and PR2 as their URDFs have them")
+    for column, name in enumerate(("tiago", "pr2")):
+        c = head_runs[name].columns
+        radius, track, _ = _wheels(name)
+        wheel = (
+            np.maximum(
+                np.abs(c["speed"] + 0.5 * track * c["yaw_rate"]),
+                np.abs(c["speed"] - 0.5 * track * c["yaw_rate"]),
+            )
+            / radius
+        )
+        at_tf = int(np.argmin(np.abs(c["t"] - 1.0)))
+        expected = {
+            "peak pan torque [N·m]": np.abs(c["tau_pan"]).max(),
+            "peak tilt torque [N·m]": np.abs(c["tau_tilt"]).max(),
+            "peak pan rate [rad/s]": np.abs(c["pan_rate"]).max(),
+            "peak tilt rate [rad/s]": np.abs(c["tilt_rate"]).max(),
+            "peak wheel speed [rad/s]": wheel.max(),
+            "peak platform speed [m/s]": np.abs(c["speed"]).max(),
+            "pan error at t_f [rad]": abs(c["pan_error"][at_tf]),
+            "tilt error at t_f [rad]": abs(c["tilt_error"][at_tf]),
+        }
+        for row, value in expected.items():
+            quoted, limit = table[row][2 * column : 2 * column + 2]
+            assert _close(quoted, value), (name, row, quoted, value)
+            if "error" in row:
+                assert _close(limit, 0.005) and value <= 0.005
+            elif limit:
+                joint = row.split()[1]
+                kind = "effort [N·m]" if "torque" in row else "velocity [rad/s]"
+                key = "wheel speed limit [rad/s]" if joint == "wheel" else None
+                key = key or f"{joint} {kind}"
+                assert limit == limits[key][column], (name, row)
+                assert limit == "none" or value < _value(limit)
+    share = np.abs(head_runs["tiago"].columns["pan_rate"]).max() / 3.0
+    assert f"{100 * share:.0f} % of its limit" in ROBOTS
+
+
+def test_every_example_scenario_is_in_the_readme_and_loads():
+    examples = sorted((ROOT / "examples").glob("*.toml"))
+    assert len(examples) >= 6
+    table = README[README.index("## Examples") :].split("\n## ")[0]
+    for path in examples:
+        assert f"`examples/{path.name}`" in table, path.name
+        assert f"--config examples/{path.name}" in table, path.name
+        scenario = mp.load_scenario(path)
+        assert scenario.robot.config in ("paper", "tiago", "pr2")
+    for script in sorted((ROOT / "examples").glob("*.py")):
+        assert f"examples/{script.name}" in README, script.name
+
+
+def test_drone_example_as_the_readme_tells_it():
+    scenario = mp.load_scenario(ROOT / "examples" / "drone_overhead.toml")
+    robot = mp.load_robot(scenario.robot.config)
+    run = mp.simulate(robot, scenario, gains="optimal")
+    c = run.columns
+    urdf, spec = _urdf("tiago")
+    pan_max = urdf.joint_map[spec.pan_joint].limit.upper
+    tilt_max = urdf.joint_map[spec.tilt_joint].limit.upper
+    tilt_bound = c["t"][np.abs(c["tilt_des"] - tilt_max) < 1e-9]
+    pan_bound = c["t"][np.abs(c["pan_des"] - pan_max) < 1e-9]
+    step = 1.0 / scenario.simulation.output_rate
+    either = np.abs(c["tilt_des"] - tilt_max) < 1e-9
+    either |= np.abs(c["pan_des"] - pan_max) < 1e-9
+    text = " ".join(README[README.index("**The drone**") :].split())
+    quoted = {
+        "tilt limit binds from t = ": tilt_bound.min(),
+        "released at t = ": tilt_bound.max(),
+        "pan limit from t = ": pan_bound.min(),
+        "`unreachable_time` = ": either.sum() * step,
+        "overshoots the limit to ": c["pan"].max(),
+    }
+    for phrase, value in quoted.items():
+        number = re.search(re.escape(phrase) + f"({NUMBER})", text)
+        assert number, phrase
+        assert _close(number.group(1), value), (phrase, value)
+    assert _close(re.search(rf"({NUMBER}) rad \(75", text).group(1), pan_max)
+    assert math.isclose(run.summary()["unreachable_time"], either.sum() * step)
+
+
+def _section(title: str) -> str:
+    return README[README.index(title) :].split("\n## ")[0]
+
+
+def test_readme_scenarios_name_every_section_and_kind():
+    from mobile_pointer.simulation.motion_schema import PLATFORM_KINDS, TARGET_KINDS
+
+    paper = tomllib.loads((ROOT / "examples" / "paper.toml").read_text())
+    table = _section("## Scenarios")
+    for name, value in paper.items():
+        assert f"`[{name}]`" in table, name
+        for sub, inner in value.items():
+            if isinstance(inner, dict):
+                assert f"`[{name}.{sub}]`" in table, sub
+    for kind in TARGET_KINDS + PLATFORM_KINDS:
+        assert f'"{kind}"' in table, kind
+    for law in ("computed_torque", "computed_torque_fixed_platform", "pd_gravity"):
+        assert f'"{law}"' in table
+
+
+def test_readme_names_every_summary_key_csv_column_and_flag(robot):
+    from mobile_pointer.cli import _parser
+    from mobile_pointer.simulation.run import CSV_COLUMNS
+
+    scenario = mp.load_scenario({"simulation": {"duration": 1.5}})
+    summary = mp.simulate(robot, scenario, gains="optimal").summary()
+    keys = set(summary) - {"gains"} | set(summary["platform"])
+    outputs = _section("## Command line")
+    for key in sorted(keys | set(CSV_COLUMNS)):
+        assert f"`{key}`" in outputs, key
+    block = re.search(r"```sh\n(mobile-pointer simulate.*?)```", outputs, re.S)
+    lines = {line.split()[1]: line for line in block.group(1).splitlines()}
+    commands = _parser()._subparsers._group_actions[0].choices
+    assert set(lines) == set(commands)
+    for name, sub in commands.items():
+        for action in sub._actions:
+            flag = max(action.option_strings, key=len)
+            if flag not in ("--help", "--urdf"):
+                assert f"[{flag}" in lines[name], (name, flag)
+        if any("--urdf" in a.option_strings for a in sub._actions):
+            assert name in outputs[outputs.index("`--urdf FILE`") :].split(".")[0]
