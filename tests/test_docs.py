@@ -25,7 +25,10 @@ ROOT = Path(__file__).resolve().parents[1]
 DOCS = [
     ROOT / "docs" / "errata.md",
     ROOT / "docs" / "derivations.md",
+    ROOT / "docs" / "robots.md",
+    ROOT / "docs" / "motion.md",
     ROOT / "robot_description" / "README.md",
+    ROOT / "README.md",
 ]
 MINUS = "\u2212"  # the docs write negative numbers with a true minus sign
 ERRATA = (ROOT / "docs" / "errata.md").read_text()
