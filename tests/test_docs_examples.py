@@ -188,6 +188,7 @@ def test_drone_example_as_the_readme_tells_it():
         "pan limit from t = ": pan_bound.min(),
         "`unreachable_time` = ": either.sum() * step,
         "overshoots the limit to ": c["pan"].max(),
+        "the tilt likewise reaches ": c["tilt"].max(),
     }
     for phrase, value in quoted.items():
         number = re.search(re.escape(phrase) + f"({NUMBER})", text)
@@ -236,5 +237,7 @@ def test_readme_names_every_summary_key_csv_column_and_flag(robot):
             flag = max(action.option_strings, key=len)
             if flag not in ("--help", "--urdf"):
                 assert f"[{flag}" in lines[name], (name, flag)
+            for choice in action.choices or ():
+                assert f"`{choice}`" in outputs, (name, flag, choice)
         if any("--urdf" in a.option_strings for a in sub._actions):
             assert name in outputs[outputs.index("`--urdf FILE`") :].split(".")[0]
