@@ -241,3 +241,24 @@ def test_readme_names_every_summary_key_csv_column_and_flag(robot):
                 assert f"`{choice}`" in outputs, (name, flag, choice)
         if any("--urdf" in a.option_strings for a in sub._actions):
             assert name in outputs[outputs.index("`--urdf FILE`") :].split(".")[0]
+
+
+def test_robots_md_compares_with_the_paper_robots_urdf():
+    urdf = yourdfpy.URDF.load(
+        str(ROOT / "robot_description" / "mobile_pointer.urdf"),
+        build_scene_graph=False,
+        load_meshes=False,
+    )
+    pan, tilt = (urdf.joint_map[j] for j in ("pan", "tilt"))
+    text = " ".join(ROBOTS.split())
+    assert pan.type == "continuous" and "paper robot's pan is continuous" in text
+    low = re.search(rf"its tilt runs from ({NUMBER}) to π/2 rad", text).group(1)
+    assert _close(low, tilt.limit.lower)
+    assert tilt.limit.upper == pytest.approx(math.pi / 2, abs=1e-12)
+    effort, velocity = re.search(
+        rf"allow ({NUMBER}) N·m and ({NUMBER}) rad/s", text
+    ).groups()
+    for joint in (pan, tilt):
+        assert _close(effort, joint.limit.effort) and _close(
+            velocity, joint.limit.velocity
+        )
