@@ -162,6 +162,11 @@ def test_every_example_scenario_is_in_the_readme_and_loads():
     for path in examples:
         assert f"`examples/{path.name}`" in table, path.name
         assert f"--config examples/{path.name}" in table, path.name
+        if path.name.startswith("sweep_"):
+            from mobile_pointer.sweeps import load_sweep
+
+            assert load_sweep(path).samples >= 1
+            continue
         scenario = mp.load_scenario(path)
         assert scenario.robot.config in ("paper", "tiago", "pr2")
     for script in sorted((ROOT / "examples").glob("*.py")):
@@ -219,7 +224,7 @@ def test_readme_scenarios_name_every_section_and_kind():
 
 
 def test_readme_names_every_summary_key_csv_column_and_flag(robot):
-    from mobile_pointer.cli import _parser
+    from mobile_pointer.cli_parser import build_parser
     from mobile_pointer.simulation.run import CSV_COLUMNS
 
     scenario = mp.load_scenario({"simulation": {"duration": 1.5}})
@@ -230,7 +235,9 @@ def test_readme_names_every_summary_key_csv_column_and_flag(robot):
         assert f"`{key}`" in outputs, key
     block = re.search(r"```sh\n(mobile-pointer simulate.*?)```", outputs, re.S)
     lines = {line.split()[1]: line for line in block.group(1).splitlines()}
-    commands = _parser()._subparsers._group_actions[0].choices
+    names = ("simulate", "view", "gains", "check", "sweep")
+    parser = build_parser(dict.fromkeys(names, lambda args: 0))
+    commands = parser._subparsers._group_actions[0].choices
     assert set(lines) == set(commands)
     for name, sub in commands.items():
         for action in sub._actions:
