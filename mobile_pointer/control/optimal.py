@@ -8,6 +8,7 @@ paper says). The closed forms: ``docs/derivations.md``.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -174,6 +175,7 @@ def critically_damped_cost_derivative(
     return total
 
 
+@functools.lru_cache(maxsize=256)  # sweeps design the same gains many times
 def critically_damped_gains(
     weights: GainWeights, horizon: float, e0: float, de0: float = 0.0
 ) -> PDGains:

@@ -9,6 +9,7 @@ error messages are made from it.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -205,10 +206,19 @@ class Scenario:
         return Path(self.source).parent if self.source else Path.cwd()
 
     def platform_trajectory(self, wheels: Wheels) -> PlatformTrajectory:
-        """The platform's motion on a robot with these wheels (R_w, b)."""
-        drive = self.platform.drive(wheels.wheel_radius, wheels.track, self.base_dir)
-        start = getattr(drive, "start_pose", self.platform.initial_pose)
-        return PlatformTrajectory(drive, start)
+        """The platform's motion on a robot with these wheels (R_w, b).
+
+        Built once per platform section and wheel geometry (the position
+        tables take milliseconds; a sweep asks for the same one often),
+        except from a file, which is read every time.
+        """
+        if self.platform.kind == "csv":
+            return _trajectory.__wrapped__(
+                self.platform, wheels.wheel_radius, wheels.track, self.base_dir
+            )
+        return _trajectory(
+            self.platform, wheels.wheel_radius, wheels.track, self.base_dir
+        )
 
     def target_trajectory(self) -> TargetTrajectory:
         """The target's motion."""
@@ -221,6 +231,16 @@ class Scenario:
     def as_dict(self) -> dict[str, Any]:
         """Nested plain dictionary (JSON- and TOML-ready), lists for tuples."""
         return _plain(dataclasses.asdict(self, dict_factory=_without_source))
+
+
+@functools.lru_cache(maxsize=64)
+def _trajectory(
+    platform: PlatformConfig, wheel_radius: float, track: float, base: Path
+) -> PlatformTrajectory:
+    drive = platform.drive(wheel_radius, track, base)
+    return PlatformTrajectory(
+        drive, getattr(drive, "start_pose", platform.initial_pose)
+    )
 
 
 def _without_source(items: list[tuple[str, Any]]) -> dict[str, Any]:
