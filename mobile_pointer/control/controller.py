@@ -158,17 +158,10 @@ class ComputedTorqueController:
         Returns:
             The torques and the errors.
         """
-        pan_des, tilt_des, pan_rate_des, tilt_rate_des, pan_acc_des, tilt_acc_des = (
-            reference
+        pan_cmd, tilt_cmd, pan_error, tilt_error, model_v, model_a = self._law(
+            self.schedule.at(t), q, v, platform_acceleration, reference
         )
-        kp_pan, kv_pan, kp_tilt, kv_tilt = self.schedule.at(t)
-        pan_error = wrap_angle(q[3] - pan_des)
-        tilt_error = q[4] - tilt_des
-        pan_cmd = pan_acc_des - kv_pan * (v[3] - pan_rate_des) - kp_pan * pan_error
-        tilt_cmd = (
-            tilt_acc_des - kv_tilt * (v[4] - tilt_rate_des) - kp_tilt * tilt_error
-        )
-        m11, m12, m22, h1, h2 = self.dynamics(q, v, platform_acceleration)
+        m11, m12, m22, h1, h2 = self.dynamics(q, model_v, model_a)
         return _make_command(
             (
                 m11 * pan_cmd + m12 * tilt_cmd + h1,
@@ -177,3 +170,24 @@ class ComputedTorqueController:
                 tilt_error,
             )
         )
+
+    def _law(
+        self,
+        gains: GainValues,
+        q: np.ndarray,
+        v: np.ndarray,
+        platform_acceleration: np.ndarray,
+        reference: PointingReference,
+    ) -> tuple[float, float, float, float, np.ndarray, np.ndarray]:
+        """Eq. 20's commanded accelerations, the errors, the model's motion."""
+        pan_des, tilt_des, pan_rate_des, tilt_rate_des, pan_acc_des, tilt_acc_des = (
+            reference
+        )
+        kp_pan, kv_pan, kp_tilt, kv_tilt = gains
+        pan_error = wrap_angle(q[3] - pan_des)
+        tilt_error = q[4] - tilt_des
+        pan_cmd = pan_acc_des - kv_pan * (v[3] - pan_rate_des) - kp_pan * pan_error
+        tilt_cmd = (
+            tilt_acc_des - kv_tilt * (v[4] - tilt_rate_des) - kp_tilt * tilt_error
+        )
+        return pan_cmd, tilt_cmd, pan_error, tilt_error, v, platform_acceleration

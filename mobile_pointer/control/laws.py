@@ -21,7 +21,7 @@ import numpy as np
 
 from ..dynamics import ArmDynamics
 from ..pointing import PointingReference, wrap_angle
-from .controller import ArmCommand, ComputedTorqueController, GainSchedule
+from .controller import ComputedTorqueController, GainSchedule, GainValues
 
 __all__ = [
     "CONTROL_LAWS",
@@ -36,8 +36,11 @@ __all__ = [
 CONTROL_LAWS = ("computed_torque", "computed_torque_fixed_platform", "pd_gravity")
 
 
-class SimplifiedLawController:
+class SimplifiedLawController(ComputedTorqueController):
     """``"computed_torque_fixed_platform"`` or ``"pd_gravity"`` (see module).
+
+    Only the commanded accelerations and the model's platform motion differ
+    from :class:`ComputedTorqueController`; the torque is formed the same way.
 
     Args:
         dynamics: The controller's model of the arm.
@@ -46,26 +49,25 @@ class SimplifiedLawController:
     """
 
     def __init__(self, dynamics: ArmDynamics, schedule: GainSchedule, law: str) -> None:
-        self.dynamics = dynamics
-        self.schedule = schedule
+        super().__init__(dynamics, schedule)
         self.law = law
         self._fixed = law == "computed_torque_fixed_platform"
         self._v = np.zeros(5)
         self._a = np.zeros(3)
 
-    def command(
+    def _law(
         self,
-        t: float,
+        gains: GainValues,
         q: np.ndarray,
         v: np.ndarray,
         platform_acceleration: np.ndarray,
         reference: PointingReference,
-    ) -> ArmCommand:
-        """Torques; arguments as for ``ComputedTorqueController.command``."""
-        kp_pan, kv_pan, kp_tilt, kv_tilt = self.schedule.at(t)
+    ) -> tuple[float, float, float, float, np.ndarray, np.ndarray]:
+        """The model's platform stands still (zero velocity and acceleration)."""
+        kp_pan, kv_pan, kp_tilt, kv_tilt = gains
         pan_error = wrap_angle(q[3] - reference.pan)
         tilt_error = q[4] - reference.tilt
-        model_v = self._v  # platform still: zero platform velocity
+        model_v = self._v
         if self._fixed:
             model_v[3], model_v[4] = v[3], v[4]
             pan_cmd = -kv_pan * v[3] - kp_pan * pan_error
@@ -73,13 +75,7 @@ class SimplifiedLawController:
         else:  # pd_gravity: h_M at rest is g(q)
             pan_cmd = -kv_pan * (v[3] - reference.pan_rate) - kp_pan * pan_error
             tilt_cmd = -kv_tilt * (v[4] - reference.tilt_rate) - kp_tilt * tilt_error
-        m11, m12, m22, h1, h2 = self.dynamics(q, model_v, self._a)
-        return ArmCommand(
-            m11 * pan_cmd + m12 * tilt_cmd + h1,
-            m12 * pan_cmd + m22 * tilt_cmd + h2,
-            pan_error,
-            tilt_error,
-        )
+        return pan_cmd, tilt_cmd, pan_error, tilt_error, model_v, self._a
 
 
 #: Either controller: both have ``command(t, q, v, a, reference)``.
