@@ -5,7 +5,8 @@ smoothing spline, its weight chosen by generalised cross-validation), so the
 trajectory is C^2. The platform then drives along the smoothed heading at
 the smoothed velocity's component along it; the component across it is the
 record's side slip, which is measured, reported and refused above a bound.
-After the last record speed and yaw rate stay constant.
+After the last record speed and yaw rate stay constant. See
+``docs/derivations.md``.
 """
 
 from __future__ import annotations
