@@ -27,6 +27,7 @@ __all__ = [
     "chromium",
     "chromium_missing",
     "open_page",
+    "require_chromium",
 ]
 
 CHROMIUM = os.environ.get("MOBILE_POINTER_CHROMIUM", "/usr/bin/chromium")
@@ -261,3 +262,23 @@ def open_page(url: str, width: int = 960, height: int = 640) -> Iterator[Meshcat
     """Start Chromium and open ``url`` (one-off use); close both on exit."""
     with chromium() as browser, browser.open_page(url, width, height) as page:
         yield page
+
+
+def require_chromium() -> None:
+    """At a browser test module's top: fail if chromium is missing.
+
+    Skipping instead needs ``MOBILE_POINTER_ALLOW_SKIP=1``: a browser test
+    never disappears silently.
+    """
+    import pytest
+
+    missing = chromium_missing()
+    if not missing:
+        return
+    if os.environ.get("MOBILE_POINTER_ALLOW_SKIP") != "1":
+        pytest.fail(
+            f"browser tests cannot run: {missing} "
+            "(MOBILE_POINTER_ALLOW_SKIP=1 lets them skip)",
+            pytrace=False,
+        )
+    pytest.skip(f"browser tests skipped: {missing}", allow_module_level=True)

@@ -8,7 +8,6 @@ MOBILE_POINTER_ALLOW_SKIP=1 lets them skip.
 from __future__ import annotations
 
 import io
-import os
 import queue
 import re
 import signal
@@ -24,7 +23,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from support.browser import chromium, chromium_missing
+from support.browser import chromium, require_chromium
 
 import mobile_pointer as mp
 from mobile_pointer.robot import default_urdf_path
@@ -33,15 +32,7 @@ from mobile_pointer.simulation import PointingSimulation, resolve_scenario
 from mobile_pointer.views.scene import LINK_JOINTS, ROOT
 
 pytestmark = pytest.mark.browser
-_MISSING = chromium_missing()
-if _MISSING:
-    if os.environ.get("MOBILE_POINTER_ALLOW_SKIP") != "1":
-        pytest.fail(
-            f"browser tests cannot run: {_MISSING} "
-            "(MOBILE_POINTER_ALLOW_SKIP=1 lets them skip)",
-            pytrace=False,
-        )
-    pytest.skip(f"browser tests skipped: {_MISSING}", allow_module_level=True)
+require_chromium()
 
 MC = f"/meshcat/{ROOT}"
 FRAME_RATE = 25.0

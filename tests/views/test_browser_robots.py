@@ -9,7 +9,6 @@ at the target, and the target that moves as the run's target does.
 from __future__ import annotations
 
 import math
-import os
 import struct
 import xml.etree.ElementTree as ET
 from pathlib import Path
@@ -17,22 +16,14 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yourdfpy
-from support.browser import chromium, chromium_missing
+from support.browser import chromium, require_chromium
 
 import mobile_pointer as mp
 from mobile_pointer.robot.spec import example_robot_data_share
 from mobile_pointer.views import write_recording
 
 pytestmark = pytest.mark.browser
-_MISSING = chromium_missing()
-if _MISSING:
-    if os.environ.get("MOBILE_POINTER_ALLOW_SKIP") != "1":
-        pytest.fail(
-            f"browser tests cannot run: {_MISSING} "
-            "(MOBILE_POINTER_ALLOW_SKIP=1 lets them skip)",
-            pytrace=False,
-        )
-    pytest.skip(f"browser tests skipped: {_MISSING}", allow_module_level=True)
+require_chromium()
 
 MC = "/meshcat/mobile_pointer"
 FRAME_RATE = 25.0
