@@ -67,6 +67,8 @@ class Run:
             run, from the integrator's dense output (for animations).
         target: ``t -> (x, y, z)`` of the target [m] at any time of the run.
         platform: What the path demands of the wheels (``platform_demands``).
+        integration_tolerance: ``atol + rtol max|angle|`` per joint [rad]:
+            errors below it are the integrator's, not the controller's.
         limits: The URDF's arm joint limits (reported against the run).
         torque_limited: Whether the applied torques saturated at the limits'
             efforts (``actuators.limits = "urdf"``).
@@ -87,6 +89,7 @@ class Run:
     limits: dict[str, JointLimits] = field(default_factory=dict)
     torque_limited: bool = False
     unreachable_time: float = 0.0
+    integration_tolerance: JointPair | None = None
     platform: dict[str, Any] = field(default_factory=dict)
 
     def warnings(self) -> list[str]:

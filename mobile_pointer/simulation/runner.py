@@ -248,6 +248,13 @@ class PointingSimulation:
             limits={j: self.robot.arm_limits[j] for j in ARM_JOINTS},
             torque_limited=self.torque_limits is not None,
             unreachable_time=sum(unreachable) / sc.simulation.output_rate,
+            integration_tolerance=JointPair(
+                *(
+                    sc.simulation.atol
+                    + sc.simulation.rtol * float(np.max(np.abs(columns[j])))
+                    for j in ARM_JOINTS
+                )
+            ),
             platform=platform_demands(
                 self.platform,
                 times.tolist(),

@@ -115,6 +115,21 @@ def _per_joint(
                 label=f"admissible {band[joint]:g} rad",
             )
             ax.axhspan(1e-16, band[joint], color="tab:purple", alpha=0.07)
+            floors = [
+                getattr(r.integration_tolerance, joint)
+                for r in runs.values()
+                if r.integration_tolerance is not None
+            ]
+            if floors:  # below it the error is the integrator's, not control's
+                floor = max(floors)
+                ax.axhspan(1e-16, floor, color="0.5", alpha=0.15)
+                ax.axhline(
+                    floor,
+                    color="0.4",
+                    lw=0.8,
+                    ls=":",
+                    label=f"integration tolerance ({floor:.1g} rad)",
+                )
             ax.set_yscale("log")
         ax.axvline(horizon, color="0.4", lw=0.8, ls="-.", label=f"t_f = {horizon:g} s")
         ax.set_ylabel(f"{_JOINT_LABELS[joint]} {unit}")

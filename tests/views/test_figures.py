@@ -172,3 +172,8 @@ def test_errors_plot_the_csv_errors_and_the_admissible_band(figures, results):
             np.testing.assert_array_equal(t, csv[name]["t"])
             expected = np.maximum(np.abs(csv[name][f"{joint}_error"]), 1e-16)
             np.testing.assert_array_equal(error, expected)
+        # The integrator's floor: atol + rtol max|angle| (defaults 1e-9, 1e-7).
+        floor = max(1e-9 + 1e-7 * np.max(np.abs(csv[n][joint])) for n in LABELS)
+        assert floor == pytest.approx(
+            max(v for v in _levels(axes[joint]) if v != E_MAX[joint]), rel=1e-12
+        )
