@@ -18,7 +18,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 import pinocchio as pin
 
-from ..control import ArmRange, GainSchedule
+from ..control import ArmRange, GainSchedule, clamp_reference
 from ..dynamics import PinocchioArmDynamics, PrescribedPlatformPlant
 from ..errors import ScenarioError
 from ..motion import PlatformTrajectory
@@ -77,8 +77,6 @@ class FastLoop:
         _, x, y, heading, speed, yaw_rate, acc, yaw_acc, _ = p
         reference = self.pointing.reference(p)
         if not self.limits.reaches(reference):
-            from ..control import clamp_reference
-
             reference = clamp_reference(reference, self.limits)
         pan_des, tilt_des, pan_rate_des, tilt_rate_des, pan_acc_des, tilt_acc_des = (
             reference
