@@ -159,7 +159,7 @@ class HeadPointingIK:
                 if flipped:  # pointing away on both branches
                     return False
                 q[3] += math.pi  # the axis points away: the other branch
-                q[4] = math.pi - q[4]
+                q[4] = -q[4]  # (pan + pi, -tilt) reverses the axis
                 flipped = True
                 continue
             b = self.across @ (_skew(p) @ jacobian[3:, 3:5] - jacobian[:3, 3:5])

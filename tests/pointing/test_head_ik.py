@@ -107,3 +107,17 @@ def test_a_target_straight_above_asks_for_the_head_to_look_up(name):
     assert (up[:3, :3] @ robot.pointing_axis)[2] > 0.5  # towards the target, up
     assert abs(ref.tilt) > robot.arm_limits["tilt"].upper - 1e-9 or abs(ref.tilt) > 1.0
     assert (ref.pan_rate, ref.tilt_rate, ref.pan_acc, ref.tilt_acc) == (0, 0, 0, 0)
+
+
+@pytest.mark.parametrize("name", sorted(HEADS))
+def test_newton_started_on_the_away_branch_turns_round(name):
+    """A start whose axis points away from the target (the solution's
+    (pan + pi, -tilt)) must still end on the axis pointing at it."""
+    robot = HEADS[name]
+    target = np.array([3.0, 1.0, 1.5])
+    state = PlatformState(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    ik = HeadPointingIK(robot, target)
+    pan, tilt = ik.solve(state, target)[3:5].tolist()
+    q = np.array([0.0, 0.0, 0.0, pan + math.pi, -tilt])
+    assert ik._newton(q, target)
+    assert _axis_error(robot, q, target) < 1e-9
