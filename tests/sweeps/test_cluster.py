@@ -54,18 +54,16 @@ def _wait_for_parts(out: Path, count: int, process: subprocess.Popen) -> None:
         time.sleep(0.05)
 
 
+def _start_two_workers(folder: Path, config: Path) -> subprocess.Popen:
+    """``sweep --config CONFIG --out out --workers 2 --json`` in ``folder``."""
+    return start(
+        "--config", str(config), "--out", "out", "--workers", "2", "--json", cwd=folder
+    )
+
+
 def test_default_cluster_is_on_loopback_and_leaves_nothing(tmp_path: Path) -> None:
     config = write(tmp_path / "s.toml", SMALL)
-    process = start(
-        "--config",
-        str(config),
-        "--out",
-        "out",
-        "--workers",
-        "2",
-        "--json",
-        cwd=tmp_path,
-    )
+    process = _start_two_workers(tmp_path, config)
     pids: set[int] = set()
     sockets: set[tuple[str, int]] = set()
     while process.poll() is None:
@@ -137,16 +135,7 @@ def test_ctrl_c_keeps_the_rows_done_and_the_same_command_resumes(
 @pytest.mark.slow
 def test_a_killed_worker_loses_no_case_and_duplicates_none(tmp_path: Path) -> None:
     config = write(tmp_path / "s.toml", LONG)
-    process = start(
-        "--config",
-        str(config),
-        "--out",
-        "out",
-        "--workers",
-        "2",
-        "--json",
-        cwd=tmp_path,
-    )
+    process = _start_two_workers(tmp_path, config)
     _wait_for_parts(tmp_path / "out", 1, process)
     workers = [
         p
