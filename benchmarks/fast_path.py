@@ -19,12 +19,12 @@ from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
+from mobile_pointer.simulation.fast_loop import FastLoop
 from scipy.integrate import solve_ivp
 
 import mobile_pointer as mp
 from mobile_pointer.control import controller_for_law
 from mobile_pointer.simulation import ClosedLoop, PointingSimulation, design_gains
-from mobile_pointer.simulation.fast_loop import FastLoop
 
 ROOT = Path(__file__).resolve().parents[1]
 

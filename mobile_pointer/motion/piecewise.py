@@ -45,6 +45,14 @@ class PiecewiseCubic:
             for i in range(coefficients.shape[1])
         ]
 
+    @property
+    def coefficients(self) -> np.ndarray:
+        """The coefficients, shape (intervals, 4, components).
+
+        ``(c3, c2, c1, c0)`` of each interval, in powers of ``u - break``.
+        """
+        return np.array(self._segments, dtype=float)
+
     def evaluate(self, u: float) -> tuple[list[float], list[float], list[float]]:
         """Values, first and second derivatives at u (clamped to the range).
 

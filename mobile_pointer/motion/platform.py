@@ -132,6 +132,21 @@ class PlatformTrajectory:
         x, y = self._position(t, heading, speed, yaw_rate)
         return _make_state((t, x, y, heading, speed, yaw_rate, acc, yaw_acc, distance))
 
+    @property
+    def position_nodes(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The Hermite nodes of x(t) and y(t).
+
+        Returns:
+            Node times (n,) [s], then ``(value, first, second derivative)``
+            of x and of y at each, shape (n, 3) [m, m/s, m/s^2]. After the
+            last node the motion is a line or an arc.
+        """
+        return (
+            np.array(self._node_times),
+            np.array(self._node_x),
+            np.array(self._node_y),
+        )
+
     def _path(self, t: float) -> tuple[float, float, float, float, float, float]:
         """``(s, heading, speed, yaw_rate, acceleration, yaw_acceleration)``."""
         s, turned, speed, yaw_rate, acc, yaw_acc = self.drive.path(t)

@@ -195,6 +195,11 @@ class WaypointTarget:
         self._first = TargetState(*xyz[0].tolist())
         self._last = TargetState(*xyz[-1].tolist())
 
+    @property
+    def spline(self) -> PiecewiseCubic:
+        """The cubic through the waypoints (x, y, z components)."""
+        return self._spline
+
     def at(self, t: float) -> TargetState:
         """The spline's value and first two derivatives at t [s]."""
         if t <= self.times[0]:

@@ -112,6 +112,11 @@ class WheelSpeedProfile:
                 )
             )
 
+    @property
+    def knot_angles(self) -> list[tuple[float, float]]:
+        """``(right, left)`` wheel angle at each knot [rad] (zero at t = 0)."""
+        return list(self._angle_at_knot)
+
     def evaluate(self, t: float) -> WheelState:
         """Wheel angles, speeds and accelerations at time t.
 

@@ -11,9 +11,11 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import Any
 
+import numpy as np
+
 from ..motion import PlatformTrajectory
 
-__all__ = ["platform_demands"]
+__all__ = ["peak_demands", "platform_demands"]
 
 
 def platform_demands(
@@ -39,39 +41,56 @@ def platform_demands(
         speed| [rad/s], |wheel acceleration| [rad/s^2], the limit and whether
         the wheels exceed it.
     """
-    half = 0.5 * track
-    peaks = dict.fromkeys(
-        (
-            "speed",
-            "acceleration",
-            "lateral_acceleration",
-            "yaw_rate",
-            "yaw_acceleration",
-            "wheel_speed",
-            "wheel_acceleration",
-        ),
-        0.0,
+    states = [platform.state(float(t)) for t in times]
+    return peak_demands(
+        np.array([p.speed for p in states]),
+        np.array([p.yaw_rate for p in states]),
+        np.array([p.acceleration for p in states]),
+        np.array([p.yaw_acceleration for p in states]),
+        wheel_radius,
+        track,
+        wheel_speed_limit,
     )
-    for t in times:
-        p = platform.state(float(t))
-        values = {
-            "speed": p.speed,
-            "acceleration": p.acceleration,
-            "lateral_acceleration": p.speed * p.yaw_rate,
-            "yaw_rate": p.yaw_rate,
-            "yaw_acceleration": p.yaw_acceleration,
-            "wheel_speed": max(
-                abs(p.speed + half * p.yaw_rate), abs(p.speed - half * p.yaw_rate)
-            )
-            / wheel_radius,
-            "wheel_acceleration": max(
-                abs(p.acceleration + half * p.yaw_acceleration),
-                abs(p.acceleration - half * p.yaw_acceleration),
-            )
-            / wheel_radius,
-        }
-        for key, value in values.items():
-            peaks[key] = max(peaks[key], abs(float(value)))
+
+
+def peak_demands(
+    speed: np.ndarray,
+    yaw_rate: np.ndarray,
+    acceleration: np.ndarray,
+    yaw_acceleration: np.ndarray,
+    wheel_radius: float,
+    track: float,
+    wheel_speed_limit: float | None = None,
+) -> dict[str, Any]:
+    """:func:`platform_demands` from the sampled motion (arrays, SI units).
+
+    Args:
+        speed: Speed along the heading at each sample [m/s].
+        yaw_rate: Yaw rate [rad/s].
+        acceleration: Acceleration along the path [m/s^2].
+        yaw_acceleration: Yaw acceleration [rad/s^2].
+        wheel_radius: R_w [m].
+        track: b [m].
+        wheel_speed_limit: The wheels' URDF velocity limit [rad/s], or None.
+    """
+    half = 0.5 * track
+    values = {
+        "speed": speed,
+        "acceleration": acceleration,
+        "lateral_acceleration": speed * yaw_rate,
+        "yaw_rate": yaw_rate,
+        "yaw_acceleration": yaw_acceleration,
+        "wheel_speed": np.maximum(
+            np.abs(speed + half * yaw_rate), np.abs(speed - half * yaw_rate)
+        )
+        / wheel_radius,
+        "wheel_acceleration": np.maximum(
+            np.abs(acceleration + half * yaw_acceleration),
+            np.abs(acceleration - half * yaw_acceleration),
+        )
+        / wheel_radius,
+    }
+    peaks = {key: float(np.max(np.abs(v), initial=0.0)) for key, v in values.items()}
     return {
         **{f"peak_{key}": value for key, value in peaks.items()},
         "wheel_speed_limit": wheel_speed_limit,

@@ -13,7 +13,14 @@ from ..control import GainSchedule
 from ..robot import ARM_JOINTS, JointLimits
 from .closed_loop import LoopSample
 
-__all__ = ["CSV_COLUMNS", "JointPair", "Run", "uniform_times"]
+__all__ = [
+    "CSV_COLUMNS",
+    "JointPair",
+    "PanAxisCrossingError",
+    "Run",
+    "Sampled",
+    "uniform_times",
+]
 
 #: Trajectory CSV columns, in order (SI units, radians). ``pan_des`` is the
 #: desired pan on the same turn as the actual pan (within pi of it), so the
@@ -48,6 +55,40 @@ def uniform_times(duration: float, rate: float) -> np.ndarray:
     """Times ``k / rate`` [s] for k = 0, 1, ... while ``k / rate <= duration``."""
     count = math.floor(duration * rate + 1e-9) + 1
     return np.arange(count) / rate
+
+
+class PanAxisCrossingError(Exception):
+    """The target came onto the pan axis at ``time`` [s]: pan is undefined.
+
+    An integration path raises it; the simulation names the scenario key.
+    """
+
+    def __init__(self, time: float) -> None:
+        super().__init__(f"target on the pan axis at t = {time:.6g} s")
+        self.time = time
+
+
+class Sampled(NamedTuple):
+    """What an integration path gives the run (the reference or the fast one).
+
+    Attributes:
+        columns: ``CSV_COLUMNS`` -> array, plus any extra the path keeps
+            (``pan_des`` still in (-pi, pi]).
+        error_at_tf: Pan and tilt errors at exactly t_f [rad].
+        rhs_evaluations: Right-hand-side evaluations.
+        wall_time_s: Integration wall time [s].
+        dense: ``t -> (pan, tilt, pan_rate, tilt_rate)`` at any time.
+        unreachable_samples: Output samples with the target out of range.
+        platform: The platform's demands (``demands.peak_demands``).
+    """
+
+    columns: dict[str, np.ndarray]
+    error_at_tf: JointPair
+    rhs_evaluations: int
+    wall_time_s: float
+    dense: Callable[[Any], np.ndarray]
+    unreachable_samples: int
+    platform: dict[str, Any]
 
 
 @dataclass

@@ -12,31 +12,28 @@ refused before they run (:mod:`~mobile_pointer.simulation.stiffness`).
 from __future__ import annotations
 
 import math
-import time
-from collections.abc import Callable
-from typing import Any
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
 from ..control import (
     GAIN_SETS,
     ArmRange,
-    DiscreteController,
     GainSchedule,
-    controller_for_law,
 )
 from ..errors import InvalidInputError, PointingSingularityError, ScenarioError
 from ..pointing import HeadPointingIK, Pointing, PointingIK
 from ..robot import ARM_JOINTS, Robot
-from .closed_loop import ClosedLoop, HeldCommand, LoopSample
-from .conditions import Sensors, controller_model, plant_model, yaw_disturbance
-from .demands import platform_demands
-from .dopri import dopri5
-from .fast_loop import fused_loop
+from .conditions import controller_model, plant_model, yaw_disturbance
 from .gain_design import design_gains
-from .piecewise import run_discrete
-from .run import CSV_COLUMNS, JointPair, Run, uniform_times
+from .reference_path import run_reference
+from .run import (
+    CSV_COLUMNS,
+    JointPair,
+    PanAxisCrossingError,
+    Run,
+    Sampled,
+    uniform_times,
+)
 from .schema import MAX_RHS_EVALUATIONS, Scenario
 from .stiffness import RK45_STABILITY, rk45_estimate
 
@@ -148,86 +145,39 @@ class PointingSimulation:
             raise InvalidInputError("gains", name, f"one of {GAIN_SETS}")
         sc = self.scenario
         schedule = self._schedule(name)
-        law = controller_for_law(sc.controller.law, self.controller_dynamics, schedule)
-        loop = ClosedLoop(
-            self.platform,
-            self.pointing,
-            law,
-            self.plant,
-            self.limits,
-            self.torque_limits,
-            self.disturbance,
-        )
-        duration = sc.simulation.duration
-        x0 = [*sc.arm.initial_position, *sc.arm.initial_velocity]
-        rate = sc.controller.rate
-        start = time.perf_counter()
-        held: Callable[[float], HeldCommand | None] = _no_hold
-        dense: Any
+        times = uniform_times(sc.simulation.duration, sc.simulation.output_rate)
         try:
-            if rate > 0.0:
-                ticks = math.ceil(sc.controller.latency * rate - 1e-9)
-                discrete = DiscreteController(self.pointing, law, self.limits, ticks)
-                dense = run_discrete(
-                    loop,
-                    discrete,
-                    Sensors(sc.sensors),
-                    rate,
-                    duration,
-                    x0,
-                    sc.simulation.rtol,
-                    sc.simulation.atol,
-                )
-                held, nfev = dense.held_at, dense.rhs_evaluations
-            elif sc.simulation.method == "RK45-fast":
-                fast = fused_loop(self, schedule)
-                dense = dopri5(
-                    fast.rhs, 0.0, duration, x0, sc.simulation.rtol, sc.simulation.atol
-                )
-                nfev = dense.rhs_evaluations
+            if sc.simulation.method == "RK45-fast":
+                sampled = self._run_fast(schedule, times)
             else:
-                solution = solve_ivp(
-                    loop.rhs,
-                    (0.0, duration),
-                    x0,
-                    method=sc.simulation.method,
-                    rtol=sc.simulation.rtol,
-                    atol=sc.simulation.atol,
-                    dense_output=True,
-                )
-                if not solution.success:
-                    raise RuntimeError(
-                        f"integration failed ({name}): {solution.message}"
-                    )
-                dense, nfev = solution.sol, int(solution.nfev)
-        except PointingSingularityError as exc:
-            raise self._singular(exc, f"at t = {loop.last_time:.6g} s") from None
-        wall_time = time.perf_counter() - start
-        times = uniform_times(duration, sc.simulation.output_rate)
-        states = dense(times)
-        rows = [_sample(loop, t, states[:, k], held(t)) for k, t in enumerate(times)]
-        table = np.array(rows, dtype=float)
-        columns = {name: table[:, k] for k, name in enumerate(LoopSample._fields)}
-        columns.update(
-            t=times,
-            pan=states[0],
-            tilt=states[1],
-            pan_rate=states[2],
-            tilt_rate=states[3],
-        )
+                sampled = run_reference(self, name, schedule, times)
+        except PanAxisCrossingError as crossing:
+            try:
+                self.pointing.reference(self.platform.state(crossing.time))
+            except PointingSingularityError as exc:
+                raise self._singular(exc, f"at t = {crossing.time:.6g} s") from None
+            raise
+        return self._assemble(name, schedule, sampled)
+
+    def _run_fast(self, schedule: GainSchedule, times: np.ndarray) -> Sampled:
+        """The compiled fast path (imported here: numba loads only for it)."""
+        from .fast.path import require_covered, run_fast
+
+        require_covered(self, schedule)
+        return run_fast(self, schedule, times)
+
+    def _assemble(
+        self,
+        name: str,
+        schedule: GainSchedule,
+        sampled: Sampled,
+    ) -> Run:
+        """The run from what its integration path sampled."""
+        sc = self.scenario
+        columns, dense = sampled.columns, sampled.dense
         # The desired pan on the actual pan's turn (the IK gives (-pi, pi]).
         turns = np.round((columns["pan"] - columns["pan_des"]) / (2.0 * math.pi))
         columns["pan_des"] = columns["pan_des"] + 2.0 * math.pi * turns
-        tf = sc.gains.horizon
-        at_tf = _sample(loop, tf, dense(tf), held(tf))
-        unreachable = [
-            not self.limits.reaches(self.pointing.reference(self.platform.state(t)))
-            for t in times
-        ]
-        targets = np.array([self.target.at(float(t))[:3] for t in times])
-        columns.update(
-            target_x=targets[:, 0], target_y=targets[:, 1], target_z=targets[:, 2]
-        )
 
         def configuration(t: float) -> np.ndarray:
             p = self.platform.state(t)
@@ -239,15 +189,15 @@ class PointingSimulation:
             schedule=schedule,
             columns={k: columns[k] for k in CSV_COLUMNS},
             horizon=sc.gains.horizon,
-            error_at_tf=JointPair(float(at_tf.pan_error), float(at_tf.tilt_error)),
+            error_at_tf=sampled.error_at_tf,
             e_max=JointPair(sc.gains.pan.e_max, sc.gains.tilt.e_max),
-            rhs_evaluations=nfev,
-            wall_time_s=wall_time,
+            rhs_evaluations=sampled.rhs_evaluations,
+            wall_time_s=sampled.wall_time_s,
             configuration=configuration,
             target=lambda t: np.array(self.target.at(t)[:3]),
             limits={j: self.robot.arm_limits[j] for j in ARM_JOINTS},
             torque_limited=self.torque_limits is not None,
-            unreachable_time=sum(unreachable) / sc.simulation.output_rate,
+            unreachable_time=sampled.unreachable_samples / sc.simulation.output_rate,
             integration_tolerance=JointPair(
                 *(
                     sc.simulation.atol
@@ -255,26 +205,8 @@ class PointingSimulation:
                     for j in ARM_JOINTS
                 )
             ),
-            platform=platform_demands(
-                self.platform,
-                times.tolist(),
-                self.robot.wheel_radius,
-                self.robot.track,
-                self.robot.wheel_speed_limit,
-            ),
+            platform=sampled.platform,
         )
-
-
-def _sample(
-    loop: ClosedLoop, t: float, state: np.ndarray, held: HeldCommand | None
-) -> LoopSample:
-    pan, tilt, pan_rate, tilt_rate = state.tolist()
-    return loop.sample(t, pan, tilt, pan_rate, tilt_rate, held)
-
-
-def _no_hold(t: float) -> None:
-    """Continuous control: nothing is held."""
-    return None
 
 
 def simulate(

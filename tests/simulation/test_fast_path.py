@@ -1,68 +1,181 @@
-"""simulation.method = "RK45-fast": the same Dormand-Prince on a fused loop,
-against scipy's solve_ivp RK45 on the reference loop."""
+"""simulation.method = "RK45-fast" (the compiled loop) against the reference
+path: scipy's solve_ivp RK45 on ClosedLoop (CRBA + RNEA controller, ABA +
+M^-1 plant), on the same steps and adaptively."""
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 import pytest
-from scipy.integrate import solve_ivp
+from scipy.integrate import RK45
 
 import mobile_pointer as mp
-from mobile_pointer.simulation.dopri import dopri5
+from mobile_pointer.control import controller_for_law
+from mobile_pointer.simulation import ClosedLoop, PointingSimulation, design_gains
+from mobile_pointer.simulation.fast import FastLoop, loop_table
+
+MOVING = {
+    "velocity": {
+        "kind": "velocity",
+        "position": [6.0, 3.0, 2.0],
+        "velocity": [-0.4, 0.3, 0.1],
+    },
+    "orbit": {"kind": "orbit", "orbit_radius": 4.0, "orbit_angular_speed": 0.3},
+    "waypoints": {
+        "kind": "waypoints",
+        "waypoints": [[0, 5, 3, 2], [4, 2, 6, 3], [10, 8, 2, 1]],
+    },
+}
+# Differences from the reference (same evaluations): the state by the
+# integrator's rounding, the rest as derivatives of it.
+TOLERANCE = {
+    "pan": 1e-9,
+    "tilt": 1e-9,
+    "pan_error": 1e-9,
+    "tilt_error": 1e-9,
+    "pan_measured": 1e-9,
+    "tilt_measured": 1e-9,
+    "pan_rate": 1e-8,
+    "tilt_rate": 1e-8,
+    "tau_pan": 1e-7,
+    "tau_tilt": 1e-7,
+    "tau_pan_applied": 1e-7,
+    "tau_tilt_applied": 1e-7,
+    "pan_acc": 1e-6,
+    "tilt_acc": 1e-6,
+}
 
 
-def test_dopri5_takes_scipys_steps_on_a_linear_system():
-    """A damped oscillator: the same evaluations, the analytic solution."""
+def _both(robot, changes, gains="optimal"):
+    runs = {}
+    for method in ("RK45", "RK45-fast"):
+        data = {
+            **changes,
+            "simulation": {**changes.get("simulation", {}), "method": method},
+        }
+        runs[method] = mp.simulate(robot, mp.load_scenario(data), gains)
+    return runs["RK45"], runs["RK45-fast"]
 
-    def rhs(t, x, y, vx, vy):
-        return vx, vy, -4.0 * x - 0.4 * vx, -9.0 * y - 0.2 * vy
 
-    y0 = [1.0, -0.5, 0.0, 2.0]
-    ours = dopri5(rhs, 0.0, 10.0, y0, 1e-8, 1e-10)
-    theirs = solve_ivp(
-        lambda t, s: rhs(t, *s),
-        (0.0, 10.0),
-        y0,
-        rtol=1e-8,
-        atol=1e-10,
-        dense_output=True,
-    )
-    assert ours.rhs_evaluations == theirs.nfev
-    assert len(ours.times) == len(theirs.t)
-    times = np.linspace(0.0, 10.0, 501)
-    np.testing.assert_allclose(ours(times), theirs.sol(times), rtol=0, atol=1e-12)
-    # x'' + 0.4 x' + 4 x = 0 from x = 1, x' = 0.
-    w = math.sqrt(4.0 - 0.04)
-    exact = np.exp(-0.2 * times) * (np.cos(w * times) + 0.2 / w * np.sin(w * times))
-    np.testing.assert_allclose(ours(times)[0], exact, atol=1e-7)
+def _assert_same_run(reference, fast):
+    assert fast.rhs_evaluations == reference.rhs_evaluations
+    for column, values in reference.columns.items():
+        # Platform, desired angles and target: the same formulas, compiled.
+        tolerance = TOLERANCE.get(column, 1e-12 * max(1.0, np.max(np.abs(values))))
+        difference = np.max(np.abs(fast.columns[column] - values))
+        assert difference <= tolerance, (column, difference)
+    for joint in ("pan", "tilt"):
+        assert getattr(fast.error_at_tf, joint) == pytest.approx(
+            getattr(reference.error_at_tf, joint), abs=1e-9
+        )
+    assert fast.platform == reference.platform
+    assert fast.unreachable_time == reference.unreachable_time
 
 
 @pytest.mark.parametrize("gains", ["optimal", "riccati"])
-def test_the_fast_path_gives_the_reference_trajectory(robot, gains):
-    runs = {}
-    for method in ("RK45", "RK45-fast"):
-        scenario = mp.load_scenario({"simulation": {"method": method}})
-        runs[method] = mp.simulate(robot, scenario, gains)
-    reference, fast = runs["RK45"], runs["RK45-fast"]
-    assert fast.rhs_evaluations == reference.rhs_evaluations
-    # Steps agree to the error estimate's rounding; the trajectories to well
-    # within the integration tolerance (rtol 1e-7): measured 4.5e-9 rad.
-    for column in ("pan", "tilt"):
-        difference = np.max(np.abs(fast.columns[column] - reference.columns[column]))
-        assert difference < 2e-8, column
-    for joint in ("pan", "tilt"):
-        assert getattr(fast.error_at_tf, joint) == pytest.approx(
-            getattr(reference.error_at_tf, joint), abs=2e-8
-        )
+def test_the_paper_run_is_the_reference_run(robot, gains):
+    """Measured: 8e-12 rad in pan (optimal), the same 1904 evaluations."""
+    _assert_same_run(*_both(robot, {}, gains))
 
 
-def test_the_fast_path_refuses_what_it_does_not_cover(robot):
-    scenario = mp.load_scenario(
-        {"simulation": {"method": "RK45-fast"}, "actuators": {"limits": "urdf"}}
+@pytest.mark.parametrize("kind", sorted(MOVING))
+def test_moving_targets_are_the_reference_runs(robot, kind):
+    _assert_same_run(*_both(robot, {"target": MOVING[kind]}))
+
+
+def test_a_target_out_of_range_is_clamped_as_on_the_reference(robot):
+    reference, fast = _both(robot, {"target": {"position": [3.0, 1.0, -2.5]}})
+    assert reference.unreachable_time > 1.0
+    _assert_same_run(reference, fast)
+
+
+def _replay(rhs, steps: np.ndarray, y0) -> np.ndarray:
+    """scipy's RK45 tableau (RK45.A, B, C, P) on given steps: the step rows
+    (t, h, y, Q) a reference integration on exactly those steps gives."""
+    rows = []
+    y = np.asarray(y0, dtype=float)
+    for t, h in steps[:, :2]:
+        K = np.zeros((7, 4))
+        K[0] = rhs(t, y)
+        for s in range(1, 6):
+            K[s] = rhs(t + RK45.C[s] * h, y + h * K[:s].T @ RK45.A[s, :s])
+        y_new = y + h * K[:6].T @ RK45.B
+        K[6] = rhs(t + h, y_new)
+        rows.append([t, h, *y, *(K.T @ RK45.P).ravel()])
+        y = y_new
+    return np.array(rows)
+
+
+def test_on_the_same_steps_the_trajectories_agree_to_1e_9_rad(robot):
+    """The fast path's own steps replayed on the reference loop: only the
+    right-hand sides' rounding differs."""
+    scenario = mp.load_scenario({"target": MOVING["orbit"]})
+    sim = PointingSimulation(robot, scenario)
+    schedule = design_gains(scenario, "optimal")
+    table = loop_table(
+        sim.platform,
+        sim.target,
+        robot.parameters.pivot_height,
+        schedule.at(0.0),
+        sim.limits,
     )
+    fast = FastLoop(robot.model).integrate(table, 10.0, np.zeros(4), 1e-7, 1e-9)
+    law = controller_for_law("computed_torque", sim.controller_dynamics, schedule)
+    loop = ClosedLoop(sim.platform, sim.pointing, law, sim.plant, sim.limits)
+    replayed = _replay(lambda t, y: loop.rhs(t, y), fast.steps, np.zeros(4))
+    times = np.linspace(0.0, 10.0, 1001)
+    reference = type(fast)(replayed, 0)(times)
+    # The dense output itself checked against scipy's formula on one step.
+    t, h = replayed[100, :2]
+    x = 0.37
+    q = replayed[100, 6:].reshape(4, 4)
+    expected = replayed[100, 2:6] + h * q @ np.cumprod(np.full(4, x))
+    np.testing.assert_allclose(type(fast)(replayed, 0)(t + x * h), expected, atol=1e-15)
+    difference = np.max(np.abs(fast(times)[:2] - reference[:2]))
+    assert difference < 1e-9
+    assert np.max(np.abs(fast.steps[:, 2:6] - replayed[:, 2:6])) < 1e-9
+
+
+@pytest.mark.parametrize(
+    ("changes", "named"),
+    [
+        ({"actuators": {"limits": "urdf"}}, "no torque limits"),
+        ({"controller": {"rate": 100.0}}, "continuous control"),
+        (
+            {"platform": {"kind": "waypoints", "waypoints": [[0, 0], [3, 0], [5, 2]]}},
+            "wheel-speed",
+        ),
+        ({"arm": {"controller_model": "analytic"}}, "Pinocchio model"),
+    ],
+)
+def test_the_fast_path_refuses_what_it_does_not_cover(robot, changes, named):
+    scenario = mp.load_scenario({**changes, "simulation": {"method": "RK45-fast"}})
     with pytest.raises(mp.ScenarioError) as info:
         mp.simulate(robot, scenario)
     assert info.value.name == "simulation.method"
     assert "'RK45'" in str(info.value)
+    assert named in str(info.value)
+
+
+@pytest.mark.parametrize("method", ["RK45", "RK45-fast"])
+def test_a_target_crossing_the_pan_axis_is_named_on_both_paths(robot, method):
+    """A still platform; the target flies through the pan axis at t = 1 s."""
+    scenario = mp.load_scenario(
+        {
+            "platform": {
+                "knot_times": [0.0],
+                "right_wheel_speeds": [0.0],
+                "left_wheel_speeds": [0.0],
+            },
+            "target": {
+                "kind": "velocity",
+                "position": [1.0, 0.0, 3.0],
+                "velocity": [-1.0, 0.0, 0.0],
+            },
+            "simulation": {"method": method, "duration": 2.0},
+            "gains": {"horizon": 2.0},
+        }
+    )
+    with pytest.raises(mp.ScenarioError) as info:
+        mp.simulate(robot, scenario)
+    assert info.value.name == "target.position"
+    assert "at t = 1 s" in str(info.value)

@@ -1,0 +1,22 @@
+"""The fast path (``simulation.method = "RK45-fast"``): the ideal loop compiled.
+
+:mod:`.tables` packs a run's motion, target and gains into arrays,
+:mod:`.kernels` evaluates the loop from them (numba), :mod:`.dp5` runs
+scipy's Dormand-Prince 5(4) around it, and :mod:`.driver` makes the three
+Pinocchio calls per evaluation in between.
+"""
+
+from .driver import FastLoop, FastSolution, SampleColumns
+from .path import require_covered, run_fast
+from .tables import LoopTable, covers, loop_table
+
+__all__ = [
+    "FastLoop",
+    "FastSolution",
+    "LoopTable",
+    "SampleColumns",
+    "covers",
+    "loop_table",
+    "require_covered",
+    "run_fast",
+]

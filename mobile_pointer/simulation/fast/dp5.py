@@ -1,0 +1,272 @@
+"""Dormand-Prince 5(4) as scipy's RK45 runs it, compiled, around the fused loop.
+
+scipy's tableau (``RK45.A``, ``B``, ``C``, ``E``, ``P``), error norm (RMS
+of the error over ``atol + rtol max(|y|, |y_new|)``), step control (safety
+0.9, factors 0.2 to 10, exponent -1/5, no growth after a rejection),
+initial step (``select_initial_step``) and dense output, written as a numba
+generator: it stops (yields 0) wherever the right-hand side needs
+Pinocchio, whose calls the Python driver makes on the same arrays, so a step
+pays no Python bookkeeping. Accepted steps are kept as
+``(t, h, y (4), Q (4 x 4))`` rows, scipy's ``RkDenseOutput``; a full chunk
+yields 1 for the driver to keep it.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from .kernels import W_TIME, arm_acceleration, prepare
+
+__all__ = ["STEP_COLUMNS", "dense", "integrate", "sample"]
+
+#: Columns of a step row: t, h, y (4), Q (4 x 4, row-major).
+STEP_COLUMNS = 22
+# Status slots: steps in the chunk, evaluations, error (0, 1 on the pan
+# axis, 2 step too small).
+S_COUNT, S_EVALUATIONS, S_ERROR = 0, 1, 2
+
+_C = np.array([0.0, 1 / 5, 3 / 10, 4 / 5, 8 / 9, 1.0, 1.0])
+_A = np.array(
+    [
+        [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [1 / 5, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [3 / 40, 9 / 40, 0.0, 0.0, 0.0, 0.0],
+        [44 / 45, -56 / 15, 32 / 9, 0.0, 0.0, 0.0],
+        [19372 / 6561, -25360 / 2187, 64448 / 6561, -212 / 729, 0.0, 0.0],
+        [9017 / 3168, -355 / 33, 46732 / 5247, 49 / 176, -5103 / 18656, 0.0],
+        [35 / 384, 0.0, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84],  # B
+    ]
+)
+_E = np.array(
+    [-71 / 57600, 0.0, 71 / 16695, -71 / 1920, 17253 / 339200, -22 / 525, 1 / 40]
+)
+_P = np.array(
+    [
+        [
+            1,
+            -8048581381 / 2820520608,
+            8663915743 / 2820520608,
+            -12715105075 / 11282082432,
+        ],
+        [0, 0, 0, 0],
+        [
+            0,
+            131558114200 / 32700410799,
+            -68118460800 / 10900136933,
+            87487479700 / 32700410799,
+        ],
+        [
+            0,
+            -1754552775 / 470086768,
+            14199869525 / 1410260304,
+            -10690763975 / 1880347072,
+        ],
+        [
+            0,
+            127303824393 / 49829197408,
+            -318862633887 / 49829197408,
+            701980252875 / 199316789632,
+        ],
+        [0, -282668133 / 205662961, 2019193451 / 616988883, -1453857185 / 822651844],
+        [0, 40617522 / 29380423, -110615467 / 29380423, 69997945 / 29380423],
+    ]
+)
+
+
+@njit(cache=True)
+def _rms_scaled(values, scale):
+    total = 0.0
+    for j in range(4):
+        r = values[j] / scale[j]
+        total += r * r
+    return math.sqrt(total / 4.0)
+
+
+@njit(cache=True)
+def integrate(t0, t1, y0, rtol, atol, table, io, chunk, status):
+    """Integrate the fused loop from t0 to t1 [s] (a generator; see module).
+
+    Args:
+        t0: Start time [s].
+        t1: End time [s], > t0.
+        y0: ``(pan, tilt, pan_rate, tilt_rate)`` at t0.
+        rtol: Relative tolerance.
+        atol: Absolute tolerance.
+        table: The run's :class:`~.tables.LoopTable`.
+        io: ``(qp, v, a, a0, tau, mass, bias, work, target)``: Pinocchio's
+            inputs, the controller's ``data.tau``, the plant's ``data.M``
+            and ``data.tau``, and scratch.
+        chunk: Rows for accepted steps (``STEP_COLUMNS`` wide).
+        status: ``S_COUNT``, ``S_EVALUATIONS``, ``S_ERROR`` slots.
+    """
+    qp, v, a, a0, tau, mass, bias, work, target = io
+    K = np.zeros((7, 4))
+    y = y0.copy()
+    y_stage = np.empty(4)
+    y_new = np.empty(4)
+    scale = np.empty(4)
+    status[S_COUNT] = 0
+    status[S_ERROR] = 0
+    if not prepare(t0, y, table, qp, v, a, a0, work, target):
+        status[S_ERROR] = 1
+        return
+    yield 0
+    pan_acc, tilt_acc = arm_acceleration(tau, mass, bias)
+    f = np.array([y[2], y[3], pan_acc, tilt_acc])
+    # scipy's select_initial_step (order 4 + 1).
+    for j in range(4):
+        scale[j] = atol + abs(y[j]) * rtol
+    d0 = _rms_scaled(y, scale)
+    d1 = _rms_scaled(f, scale)
+    h0 = 1e-6 if d0 < 1e-5 or d1 < 1e-5 else 0.01 * d0 / d1
+    h0 = min(h0, t1 - t0)
+    for j in range(4):
+        y_stage[j] = y[j] + h0 * f[j]
+    if not prepare(t0 + h0, y_stage, table, qp, v, a, a0, work, target):
+        status[S_ERROR] = 1
+        return
+    yield 0
+    pan_acc, tilt_acc = arm_acceleration(tau, mass, bias)
+    f1 = np.array([y_stage[2], y_stage[3], pan_acc, tilt_acc])
+    d2 = _rms_scaled(f1 - f, scale) / h0
+    if d1 <= 1e-15 and d2 <= 1e-15:
+        h1 = max(1e-6, h0 * 1e-3)
+    else:
+        h1 = (0.01 / max(d1, d2)) ** (1.0 / 5.0)
+    h_abs = min(100.0 * h0, h1, t1 - t0)
+    evaluations = 2
+    t = t0
+    while t < t1:
+        min_step = 10.0 * abs(np.nextafter(t, np.inf) - t)
+        h_abs = max(h_abs, min_step)
+        rejected = False
+        while True:
+            if h_abs < min_step:
+                status[S_ERROR] = 2
+                work[W_TIME] = t
+                status[S_EVALUATIONS] = evaluations
+                return
+            t_new = min(t + h_abs, t1)
+            h = t_new - t
+            h_abs = abs(h)
+            K[0, :] = f
+            for s in range(1, 7):
+                for j in range(4):
+                    acc = 0.0
+                    for m in range(s):
+                        acc += K[m, j] * _A[s, m]
+                    y_stage[j] = y[j] + acc * h
+                if not prepare(
+                    t + _C[s] * h, y_stage, table, qp, v, a, a0, work, target
+                ):
+                    status[S_ERROR] = 1
+                    status[S_EVALUATIONS] = evaluations
+                    return
+                yield 0
+                pan_acc, tilt_acc = arm_acceleration(tau, mass, bias)
+                K[s, 0], K[s, 1], K[s, 2], K[s, 3] = (
+                    y_stage[2],
+                    y_stage[3],
+                    pan_acc,
+                    tilt_acc,
+                )
+                if s == 6:
+                    y_new[:] = y_stage
+            evaluations += 6
+            total = 0.0
+            for j in range(4):
+                err = 0.0
+                for m in range(7):
+                    err += K[m, j] * _E[m]
+                sc = atol + max(abs(y[j]), abs(y_new[j])) * rtol
+                r = err * h / sc
+                total += r * r
+            error = math.sqrt(total / 4.0)
+            if error < 1.0:
+                if error == 0.0:
+                    factor = 10.0
+                else:
+                    factor = min(10.0, 0.9 * error ** (-1.0 / 5.0))
+                if rejected:
+                    factor = min(1.0, factor)
+                h_abs *= factor
+                break
+            h_abs *= max(0.2, 0.9 * error ** (-1.0 / 5.0))
+            rejected = True
+        if status[S_COUNT] == chunk.shape[0]:
+            yield 1  # the driver keeps the full chunk
+            status[S_COUNT] = 0
+        row = chunk[status[S_COUNT]]
+        row[0], row[1] = t, h
+        row[2:6] = y
+        Q = K.T @ _P
+        row[6:22] = Q.ravel()
+        status[S_COUNT] += 1
+        t = t_new
+        y[:] = y_new
+        f[:] = K[6]
+    status[S_EVALUATIONS] = evaluations
+
+
+@njit(cache=True)
+def _dense_one(steps, t, out):
+    """Scipy's OdeSolution at t: the step found as it finds it, then Q."""
+    n = steps.shape[0]
+    k = min(max(np.searchsorted(steps[:, 0], t, side="left") - 1, 0), n - 1)
+    row = steps[k]
+    x = (t - row[0]) / row[1]
+    powers = np.empty(4)
+    powers[0] = x
+    for j in range(1, 4):
+        powers[j] = powers[j - 1] * x
+    for j in range(4):
+        acc = 0.0
+        for m in range(4):
+            acc += row[6 + 4 * j + m] * powers[m]
+        out[j] = row[1] * acc + row[2 + j]
+
+
+@njit(cache=True)
+def dense(steps, times):
+    """The state at each time from the steps' dense output, shape (4, n)."""
+    out = np.empty((4, times.shape[0]))
+    state = np.empty(4)
+    for k in range(times.shape[0]):
+        _dense_one(steps, times[k], state)
+        out[:, k] = state
+    return out
+
+
+@njit(cache=True)
+def sample(times, steps, table, io, rows, status):
+    """The loop at each output time, from the dense state (a generator).
+
+    Row columns: ``LoopSample``'s 21 fields, then pan, tilt, their rates,
+    the target's x, y, z, the reach flag, the platform's acceleration and
+    yaw acceleration.
+    """
+    qp, v, a, a0, tau, mass, bias, work, target = io
+    y = np.empty(4)
+    status[S_ERROR] = 0
+    for k in range(times.shape[0]):
+        _dense_one(steps, times[k], y)
+        if not prepare(times[k], y, table, qp, v, a, a0, work, target):
+            status[S_ERROR] = 1
+            return
+        yield 0
+        pan_acc, tilt_acc = arm_acceleration(tau, mass, bias)
+        row = rows[k]
+        row[0:5] = work[0:5]  # x, y, heading, speed, yaw rate
+        row[5:11] = work[7:13]  # the reference
+        row[11], row[12] = tau[3], tau[4]
+        row[13], row[14] = work[13], work[14]  # the errors
+        row[15], row[16] = pan_acc, tilt_acc
+        row[17], row[18] = y[0], y[1]  # measured: the true state
+        row[19], row[20] = tau[3], tau[4]  # applied: no limits here
+        row[21:25] = y
+        row[25:28] = work[15:18]
+        row[28] = work[18]
+        row[29], row[30] = work[5], work[6]

@@ -1,0 +1,118 @@
+"""One run on the fast path: what it covers, the integration, the output rows.
+
+The rows come from the steps' dense output (the state) and one compiled
+loop evaluation per output time (the desired angles, torques and errors at
+exactly that time, as the reference path gives them), in one pass.
+"""
+
+from __future__ import annotations
+
+import time
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from ...control import GainSchedule
+from ...dynamics import PinocchioArmDynamics
+from ...errors import ScenarioError
+from ..closed_loop import LoopSample
+from ..demands import peak_demands
+from ..run import JointPair, Sampled
+from .driver import FastLoop, SampleColumns
+from .tables import covers, loop_table
+
+if TYPE_CHECKING:
+    from ..runner import PointingSimulation
+
+__all__ = ["require_covered", "run_fast"]
+
+
+def require_covered(simulation: PointingSimulation, schedule: GainSchedule) -> None:
+    """Refuse a scenario the fast path does not cover.
+
+    Raises:
+        ScenarioError: Naming ``simulation.method`` and what is missing.
+    """
+    sc = simulation.scenario
+    dynamics = simulation.controller_dynamics
+    missing = covers(simulation.platform, simulation.target)
+    checks = (
+        (sc.controller.law == "computed_torque", "computed torque"),
+        (sc.controller.rate == 0.0, "continuous control (controller.rate = 0)"),
+        (sc.actuators.limits == "none", "no torque limits"),
+        (simulation.disturbance is None, "no disturbance"),
+        (not schedule.time_varying, "constant gains"),
+        (
+            isinstance(dynamics, PinocchioArmDynamics)
+            and dynamics.model is simulation.robot.model
+            and sc.model_error.payload_mass == 0.0,
+            "the URDF's Pinocchio model in controller and plant (no model error)",
+        ),
+        (simulation.robot.closed_form_pointing, "the paper's pan/tilt robot"),
+    )
+    for ok, need in checks:
+        if not ok:
+            missing = need
+            break
+    if missing is not None:
+        raise ScenarioError(
+            "simulation.method",
+            sc.simulation.method,
+            "'RK45', 'Radau' or 'LSODA' here: 'RK45-fast' covers the ideal "
+            "continuous loop on the paper's robot",
+            f"this scenario needs more than it has: it takes {missing}",
+        )
+
+
+def run_fast(
+    simulation: PointingSimulation, schedule: GainSchedule, times: np.ndarray
+) -> Sampled:
+    """Integrate and sample one run on the fast path (covered: see above).
+
+    Args:
+        simulation: The simulation.
+        schedule: Its constant gains.
+        times: Output times [s] (one more row is sampled at t_f).
+
+    Raises:
+        PanAxisCrossingError: If the target comes onto the pan axis.
+    """
+    sc = simulation.scenario
+    robot = simulation.robot
+    table = loop_table(
+        simulation.platform,
+        simulation.target,
+        robot.parameters.pivot_height,
+        schedule.at(0.0),
+        simulation.limits,
+    )
+    loop = FastLoop(robot.model)
+    y0 = np.array([*sc.arm.initial_position, *sc.arm.initial_velocity], dtype=float)
+    start = time.perf_counter()
+    solution = loop.integrate(
+        table, sc.simulation.duration, y0, sc.simulation.rtol, sc.simulation.atol
+    )
+    wall_time = time.perf_counter() - start
+    rows = loop.sample(table, solution, np.append(times, sc.gains.horizon))
+    fields = (*LoopSample._fields, *SampleColumns)
+    columns = {field: rows[:-1, k] for k, field in enumerate(fields)}
+    columns["t"] = times
+    at_tf = dict(zip(fields, rows[-1].tolist(), strict=True))
+    demands = peak_demands(
+        columns["speed"],
+        columns["yaw_rate"],
+        columns["acceleration"],
+        columns["yaw_acceleration"],
+        robot.wheel_radius,
+        robot.track,
+        robot.wheel_speed_limit,
+    )
+    return Sampled(
+        columns,
+        JointPair(at_tf["pan_error"], at_tf["tilt_error"]),
+        solution.rhs_evaluations,
+        wall_time,
+        solution,
+        int(np.count_nonzero(columns["reached"] == 0.0)),
+        demands,
+    )

@@ -1,0 +1,147 @@
+"""The compiled loop's pieces against the Python classes they mirror:
+platform motion, targets, pointing IK with its clamp, the plant's solve."""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+import mobile_pointer as mp
+from mobile_pointer.control import ArmRange, GainValues, clamp_reference
+from mobile_pointer.motion import (
+    ConstantVelocityTarget,
+    FixedTarget,
+    OrbitTarget,
+    WaypointTarget,
+)
+from mobile_pointer.pointing import PointingIK
+from mobile_pointer.simulation.fast import kernels
+from mobile_pointer.simulation.fast.tables import (
+    loop_table,
+    platform_table,
+    target_table,
+)
+
+TARGETS = {
+    "fixed": FixedTarget([4.0, 2.0, 3.0]),
+    "velocity": ConstantVelocityTarget([4.0, 2.0, 3.0], [-0.3, 0.2, 0.05]),
+    "orbit": OrbitTarget([1.0, 2.0], 3.0, 2.5, 0.4, 0.3),
+    "waypoints": WaypointTarget(
+        [0.5, 3.0, 7.0, 9.0],
+        [[4.0, 2.0, 3.0], [5.0, -1.0, 2.0], [1.0, 4.0, 3.5], [6.0, 6.0, 1.0]],
+    ),
+}
+
+
+def _times(rng, count=400):
+    """Random times over the run and past the last knot and node, plus knots."""
+    knots = [0.0, 2.0, 3.0, 4.0, 5.5, 6.5, 8.0, 9.0]
+    return np.concatenate([rng.uniform(0.0, 14.0, count), knots, [0.5, 7.0, 9.0]])
+
+
+@pytest.mark.parametrize("pose", [(0.0, 0.0, 0.0), (3.0, -2.0, 2.5)])
+def test_the_platform_is_the_trajectory_s_own(robot, pose):
+    scenario = mp.load_scenario({"platform": {"initial_pose": list(pose)}})
+    platform = scenario.platform_trajectory(robot)
+    table = platform_table(platform)
+    for t in _times(np.random.default_rng(1)):
+        p = platform.state(float(t))
+        expected = (
+            p.x,
+            p.y,
+            p.heading,
+            p.speed,
+            p.yaw_rate,
+            p.acceleration,
+            p.yaw_acceleration,
+        )
+        got = kernels.platform_state(float(t), table)
+        np.testing.assert_allclose(got, expected, rtol=1e-14, atol=1e-14)
+
+
+@pytest.mark.parametrize("kind", sorted(TARGETS))
+def test_each_target_is_the_trajectory_s_own(kind):
+    target = TARGETS[kind]
+    table = target_table(target)
+    out = np.empty(9)
+    for t in _times(np.random.default_rng(2)):
+        kernels.target_state(float(t), table, out)
+        np.testing.assert_allclose(out, target.at(float(t)), rtol=1e-14, atol=1e-14)
+
+
+@pytest.mark.parametrize("kind", sorted(TARGETS))
+def test_the_reference_and_the_command_are_the_ik_s_and_eq_20_s(robot, kind):
+    """The desired angles (Eq. 6 corrected, clamped to a narrow range so that
+    the clamp acts too), the errors and the commanded accelerations."""
+    target = TARGETS[kind]
+    platform = mp.load_scenario().platform_trajectory(robot)
+    limits = ArmRange(-1.0, 1.5, -0.2, 0.5)
+    gains = GainValues(58.9, 15.4, 39.4, 12.5)
+    table = loop_table(platform, target, 0.5, gains, limits)
+    ik = PointingIK(target, 0.5)
+    qp, v, a, a0 = np.zeros(7), np.zeros(5), np.zeros(5), np.zeros(5)
+    work, scratch = np.zeros(kernels.WORK_SIZE), np.zeros(9)
+    rng = np.random.default_rng(3)
+    clamped = 0
+    for t in _times(rng, 200):
+        y = rng.uniform([-3, -1, -2, -2], [3, 1, 2, 2])
+        assert kernels.prepare(float(t), y, table, qp, v, a, a0, work, scratch)
+        p = platform.state(float(t))
+        raw = ik.reference(p)
+        reference = clamp_reference(raw, limits)
+        clamped += reference != raw
+        r = kernels.W_REFERENCE
+        np.testing.assert_allclose(work[r : r + 6], reference, rtol=1e-13, atol=1e-13)
+        assert work[kernels.W_REACHED] == float(limits.reaches(raw))
+        pan_error = mp.wrap_angle(y[0] - reference.pan)
+        assert work[kernels.W_PAN_ERROR] == pytest.approx(pan_error, abs=1e-15)
+        pan_cmd = (
+            reference.pan_acc
+            - gains.kv_pan * (y[2] - reference.pan_rate)
+            - gains.kp_pan * pan_error
+        )
+        assert a[3] == pytest.approx(pan_cmd, rel=1e-13, abs=1e-12)
+        np.testing.assert_allclose(
+            qp, robot.to_pinocchio([p.x, p.y, p.heading, *y[:2]])
+        )
+        np.testing.assert_array_equal(a0[3:], 0.0)
+    assert clamped > 10  # the range was narrow enough to matter
+
+
+def test_the_target_on_the_pan_axis_is_refused(robot):
+    platform = mp.load_scenario().platform_trajectory(robot)
+    table = loop_table(
+        platform,
+        FixedTarget([0.0, 0.0, 3.0]),
+        0.5,
+        GainValues(1, 1, 1, 1),
+        ArmRange(),
+    )
+    qp, v, a, a0 = np.zeros(7), np.zeros(5), np.zeros(5), np.zeros(5)
+    work, scratch = np.zeros(kernels.WORK_SIZE), np.zeros(9)
+    assert not kernels.prepare(0.0, np.zeros(4), table, qp, v, a, a0, work, scratch)
+    with pytest.raises(mp.PointingSingularityError):
+        PointingIK([0.0, 0.0, 3.0], 0.5).reference(platform.state(0.0))
+
+
+def test_one_rnea_is_the_computed_torque_and_the_plant_inverts_it(robot):
+    """Eqs. 18, 20: the arm rows of rnea(q, q', (a_p, v)) equal M_M v + h_M
+    from CRBA and RNEA; the plant's 2 x 2 solve returns v from that torque."""
+    model = robot.model
+    data = model.createData()
+    rng = np.random.default_rng(4)
+    for _ in range(200):
+        q5 = rng.uniform(-3, 3, 5)
+        qp = robot.to_pinocchio(q5)
+        v = rng.uniform(-2, 2, 5)
+        a = rng.uniform(-5, 5, 5)
+        tau = pin.rnea(model, data, qp, v, a).copy()
+        mass = pin.crba(model, data, qp).copy()
+        a0 = a.copy()
+        a0[3:] = 0.0
+        bias = pin.rnea(model, data, qp, v, a0).copy()
+        expected = mass[3:, 3:] @ a[3:] + bias[3:]
+        np.testing.assert_allclose(tau[3:], expected, rtol=1e-12, atol=1e-12)
+        got = kernels.arm_acceleration(tau, mass, bias)
+        np.testing.assert_allclose(got, a[3:], rtol=1e-10, atol=1e-10)
