@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import platform
 import subprocess
 import sys
@@ -20,6 +21,7 @@ from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
+from fast_path import measure as fast_path_targets  # beside this script
 from scipy.integrate import solve_ivp
 
 import mobile_pointer as mp
@@ -232,7 +234,10 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", default=str(ROOT / "benchmarks" / "results.json"))
     parser.add_argument("--quick", action="store_true", help="fewer repeats")
+    parser.add_argument("--core", type=int, default=None, help="pin to this core")
     args = parser.parse_args()
+    if args.core is not None:
+        os.sched_setaffinity(0, {args.core})
     number = 2000 if args.quick else 20000
     robot = mp.load_robot()
     results = {
@@ -248,6 +253,7 @@ def main() -> None:
         "paper_scenario": paper_scenario(robot),
         "simulate": simulate_command(),
         "scaling": scaling(robot, args.quick),
+        "fast_path": fast_path_targets(robot),
     }
     bare = results["bare_pinocchio"]["crba_rnea_aba_us"]
     results["right_hand_side"]["ratio_to_bare"] = (
@@ -289,6 +295,28 @@ def report(r: dict) -> str:
         f"{sim['figures_s']:5.2f} / {sim['html_s']:5.2f}",
         f"{'animation.html [MB] (target <= 3)':48s} {sim['html_bytes'] / 2**20:12.2f}",
     ]
+    fast = r["fast_path"]
+    fast_run, ref_run = fast["paper_run"]["RK45-fast"], fast["paper_run"]["RK45"]
+    lines += [
+        "issue 15's targets, measured together in one process:",
+        f"{'  bare crba + rnea + aba [us]':48s} "
+        f"{fast['bare']['crba_rnea_aba_us']:12.2f}",
+        f"{'  per evaluation, RK45-fast / RK45 [us]':48s} "
+        f"{fast_run['per_evaluation_us']:5.2f} / {ref_run['per_evaluation_us']:5.1f}",
+        f"{'  ratio to bare, RK45-fast (target <= 2.5)':48s} "
+        f"{fast['ratio_to_bare']['RK45-fast']:12.2f}",
+        f"{'  10-s paper runs per s, RK45-fast (>= 40)':48s} "
+        f"{fast_run['runs_per_s']:12.1f}",
+        f"{'  10-s paper runs per s, RK45':48s} {ref_run['runs_per_s']:12.1f}",
+        f"{'  Riccati run, RK45-fast: evaluations, [s]':48s} "
+        f"{fast['riccati_run']['RK45-fast']['rhs_evaluations']:6d} "
+        f"{fast['riccati_run']['RK45-fast']['integration_s']:6.3f}",
+    ]
+    for label, row in fast["duration_fast"].items():
+        lines.append(
+            f"{f'  weaving {label}, RK45-fast: [ms] per simulated s':48s} "
+            f"{1e3 * row['integration_s_per_simulated_s']:12.2f}"
+        )
     for label, row in r["scaling"]["duration"].items():
         lines.append(
             f"{f'{label}: evaluations, per simulated s':48s} "

@@ -82,6 +82,28 @@ def test_moving_targets_are_the_reference_runs(robot, kind):
     _assert_same_run(*_both(robot, {"target": MOVING[kind]}))
 
 
+CONDITIONS = {
+    "payload": {"model_error": {"payload_mass": 1.5}},
+    "scaled model": {
+        "model_error": {"mass_scale": [1.2, 0.8], "inertia_scale": [1.1, 0.9]}
+    },
+    "disturbance": {"disturbance": {"yaw_acceleration": 2.0, "yaw_frequency": 0.7}},
+}
+
+
+@pytest.mark.parametrize("name", sorted(CONDITIONS))
+def test_model_error_and_disturbance_are_the_reference_runs(robot, name):
+    _assert_same_run(*_both(robot, CONDITIONS[name]))
+
+
+def test_saturated_torques_are_the_reference_run(robot):
+    """Riccati gains ask 37 N m at the start; the URDF allows 30."""
+    reference, fast = _both(robot, {"actuators": {"limits": "urdf"}}, "riccati")
+    assert np.max(np.abs(reference.columns["tau_pan"])) > 30.0
+    assert np.max(np.abs(reference.columns["tau_pan_applied"])) == 30.0
+    _assert_same_run(reference, fast)
+
+
 def test_a_target_out_of_range_is_clamped_as_on_the_reference(robot):
     reference, fast = _both(robot, {"target": {"position": [3.0, 1.0, -2.5]}})
     assert reference.unreachable_time > 1.0
@@ -138,7 +160,6 @@ def test_on_the_same_steps_the_trajectories_agree_to_1e_9_rad(robot):
 @pytest.mark.parametrize(
     ("changes", "named"),
     [
-        ({"actuators": {"limits": "urdf"}}, "no torque limits"),
         ({"controller": {"rate": 100.0}}, "continuous control"),
         (
             {"platform": {"kind": "waypoints", "waypoints": [[0, 0], [3, 0], [5, 2]]}},

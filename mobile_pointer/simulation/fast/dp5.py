@@ -18,7 +18,14 @@ import math
 import numpy as np
 from numba import njit
 
-from .kernels import W_TIME, arm_acceleration, prepare
+from .kernels import (
+    W_HEADING_OFFSET,
+    W_PLANT_HEADING,
+    W_TIME,
+    arm_acceleration,
+    prepare,
+    wrap,
+)
 
 __all__ = ["STEP_COLUMNS", "dense", "integrate", "sample"]
 
@@ -96,13 +103,15 @@ def integrate(t0, t1, y0, rtol, atol, table, io, chunk, status):
         rtol: Relative tolerance.
         atol: Absolute tolerance.
         table: The run's :class:`~.tables.LoopTable`.
-        io: ``(qp, v, a, a0, tau, mass, bias, work, target)``: Pinocchio's
-            inputs, the controller's ``data.tau``, the plant's ``data.M``
-            and ``data.tau``, and scratch.
+        io: ``(qp, v, a, qp_plant, v_plant, a0, tau, mass, bias, work,
+            target)``: Pinocchio's inputs (:func:`~.kernels.prepare`), the
+            controller's ``data.tau``, the plant's ``data.M`` and
+            ``data.tau``, and scratch.
         chunk: Rows for accepted steps (``STEP_COLUMNS`` wide).
         status: ``S_COUNT``, ``S_EVALUATIONS``, ``S_ERROR`` slots.
     """
-    qp, v, a, a0, tau, mass, bias, work, target = io
+    tau, mass, bias, work = io[6], io[7], io[8], io[9]
+    limits = table.torque_limits
     K = np.zeros((7, 4))
     y = y0.copy()
     y_stage = np.empty(4)
@@ -110,11 +119,11 @@ def integrate(t0, t1, y0, rtol, atol, table, io, chunk, status):
     scale = np.empty(4)
     status[S_COUNT] = 0
     status[S_ERROR] = 0
-    if not prepare(t0, y, table, qp, v, a, a0, work, target):
+    if not prepare(t0, y, table, io):
         status[S_ERROR] = 1
         return
     yield 0
-    pan_acc, tilt_acc = arm_acceleration(tau, mass, bias)
+    pan_acc, tilt_acc, _, _ = arm_acceleration(tau, mass, bias, limits)
     f = np.array([y[2], y[3], pan_acc, tilt_acc])
     # scipy's select_initial_step (order 4 + 1).
     for j in range(4):
@@ -125,11 +134,11 @@ def integrate(t0, t1, y0, rtol, atol, table, io, chunk, status):
     h0 = min(h0, t1 - t0)
     for j in range(4):
         y_stage[j] = y[j] + h0 * f[j]
-    if not prepare(t0 + h0, y_stage, table, qp, v, a, a0, work, target):
+    if not prepare(t0 + h0, y_stage, table, io):
         status[S_ERROR] = 1
         return
     yield 0
-    pan_acc, tilt_acc = arm_acceleration(tau, mass, bias)
+    pan_acc, tilt_acc, _, _ = arm_acceleration(tau, mass, bias, limits)
     f1 = np.array([y_stage[2], y_stage[3], pan_acc, tilt_acc])
     d2 = _rms_scaled(f1 - f, scale) / h0
     if d1 <= 1e-15 and d2 <= 1e-15:
@@ -159,14 +168,12 @@ def integrate(t0, t1, y0, rtol, atol, table, io, chunk, status):
                     for m in range(s):
                         acc += K[m, j] * _A[s, m]
                     y_stage[j] = y[j] + acc * h
-                if not prepare(
-                    t + _C[s] * h, y_stage, table, qp, v, a, a0, work, target
-                ):
+                if not prepare(t + _C[s] * h, y_stage, table, io):
                     status[S_ERROR] = 1
                     status[S_EVALUATIONS] = evaluations
                     return
                 yield 0
-                pan_acc, tilt_acc = arm_acceleration(tau, mass, bias)
+                pan_acc, tilt_acc, _, _ = arm_acceleration(tau, mass, bias, limits)
                 K[s, 0], K[s, 1], K[s, 2], K[s, 3] = (
                     y_stage[2],
                     y_stage[3],
@@ -248,24 +255,30 @@ def sample(times, steps, table, io, rows, status):
     the target's x, y, z, the reach flag, the platform's acceleration and
     yaw acceleration.
     """
-    qp, v, a, a0, tau, mass, bias, work, target = io
+    tau, mass, bias, work = io[6], io[7], io[8], io[9]
+    limits = table.torque_limits
     y = np.empty(4)
     status[S_ERROR] = 0
     for k in range(times.shape[0]):
         _dense_one(steps, times[k], y)
-        if not prepare(times[k], y, table, qp, v, a, a0, work, target):
+        if not prepare(times[k], y, table, io):
             status[S_ERROR] = 1
             return
         yield 0
-        pan_acc, tilt_acc = arm_acceleration(tau, mass, bias)
+        pan_acc, tilt_acc, applied_pan, applied_tilt = arm_acceleration(
+            tau, mass, bias, limits
+        )
         row = rows[k]
         row[0:5] = work[0:5]  # x, y, heading, speed, yaw rate
+        row[2] = work[W_PLANT_HEADING]  # the plant's heading (disturbed)
         row[5:11] = work[7:13]  # the reference
         row[11], row[12] = tau[3], tau[4]
         row[13], row[14] = work[13], work[14]  # the errors
+        if work[W_HEADING_OFFSET] != 0.0:  # against the plant's heading
+            row[13] = wrap(work[13] + work[W_HEADING_OFFSET])
         row[15], row[16] = pan_acc, tilt_acc
         row[17], row[18] = y[0], y[1]  # measured: the true state
-        row[19], row[20] = tau[3], tau[4]  # applied: no limits here
+        row[19], row[20] = applied_pan, applied_tilt
         row[21:25] = y
         row[25:28] = work[15:18]
         row[28] = work[18]

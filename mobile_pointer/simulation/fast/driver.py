@@ -64,25 +64,29 @@ class FastSolution:
 
 
 class FastLoop:
-    """Pinocchio's model and data for the compiled loop (one run at a time).
+    """Pinocchio's models and data for the compiled loop (one run at a time).
 
     Args:
-        model: The robot's Pinocchio model (the controller's and the plant's:
-            the fast path covers the ideal loop).
+        model: The controller's Pinocchio model.
+        plant_model: The plant's (the controller's if None).
     """
 
-    def __init__(self, model: pin.Model) -> None:
+    def __init__(self, model: pin.Model, plant_model: pin.Model | None = None) -> None:
         self.model = model
+        self.plant_model = model if plant_model is None else plant_model
         self.controller = model.createData()
-        self.plant = model.createData()
+        self.plant = self.plant_model.createData()
         nq, nv = model.nq, model.nv
-        self.qp, self.v = np.zeros(nq), np.zeros(nv)
-        self.a, self.a0 = np.zeros(nv), np.zeros(nv)
+        self.qp, self.v, self.a = np.zeros(nq), np.zeros(nv), np.zeros(nv)
+        self.qp_plant, self.v_plant = np.zeros(nq), np.zeros(nv)
+        self.a0 = np.zeros(nv)
         self._space = _Workspace(
             (
                 self.qp,
                 self.v,
                 self.a,
+                self.qp_plant,
+                self.v_plant,
                 self.a0,
                 self.controller.tau,  # views: Pinocchio writes, numba reads
                 self.plant.M,
@@ -110,8 +114,10 @@ class FastLoop:
         io, status = self._space
         chunk = np.empty((_CHUNK, STEP_COLUMNS))
         kept: list[np.ndarray] = []
-        model, controller, plant = self.model, self.controller, self.plant
+        model, controller = self.model, self.controller
+        plant_model, plant = self.plant_model, self.plant
         qp, v, a, a0 = self.qp, self.v, self.a, self.a0
+        qpp, vp = self.qp_plant, self.v_plant
         rnea, crba = pin.rnea, pin.crba
         y = np.asarray(y0, dtype=float)
         for code in integrate(0.0, duration, y, rtol, atol, table, io, chunk, status):
@@ -119,9 +125,9 @@ class FastLoop:
                 kept.append(chunk.copy())
             else:
                 rnea(model, controller, qp, v, a)
-                crba(model, plant, qp)
-                rnea(model, plant, qp, v, a0)
-        self._raise_on(status, io[7])
+                crba(plant_model, plant, qpp)
+                rnea(plant_model, plant, qpp, vp, a0)
+        self._raise_on(status, io[9])
         kept.append(chunk[: status[0]].copy())
         return FastSolution(np.concatenate(kept), int(status[S_EVALUATIONS]))
 
@@ -135,15 +141,17 @@ class FastLoop:
         """
         io, status = self._space
         rows = np.empty((times.shape[0], 21 + len(SampleColumns)))
-        model, controller, plant = self.model, self.controller, self.plant
+        model, controller = self.model, self.controller
+        plant_model, plant = self.plant_model, self.plant
         qp, v, a, a0 = self.qp, self.v, self.a, self.a0
+        qpp, vp = self.qp_plant, self.v_plant
         rnea, crba = pin.rnea, pin.crba
         steps = solution.steps
         for _ in sample(np.asarray(times, dtype=float), steps, table, io, rows, status):
             rnea(model, controller, qp, v, a)
-            crba(model, plant, qp)
-            rnea(model, plant, qp, v, a0)
-        self._raise_on(status, io[7])
+            crba(plant_model, plant, qpp)
+            rnea(plant_model, plant, qpp, vp, a0)
+        self._raise_on(status, io[9])
         return rows
 
     @staticmethod

@@ -34,6 +34,7 @@ W_REFERENCE = 7  # 6 slots: pan, tilt, their rates, their accelerations
 W_PAN_ERROR, W_TILT_ERROR = 13, 14
 W_TARGET = 15  # 3 slots
 W_REACHED, W_TIME = 18, 19
+W_PLANT_HEADING, W_HEADING_OFFSET = 20, 21
 
 
 @njit(cache=True)
@@ -165,15 +166,17 @@ def target_state(t, g, out):
 
 
 @njit(cache=True)
-def prepare(t, y, table, qp, v, a, a0, work, target):
+def prepare(t, y, table, io):
     """Platform, target, IK, clamp and law at (t, y); Pinocchio's inputs.
 
-    Fills ``qp`` (Pinocchio's configuration), ``v``, ``a`` (platform
-    acceleration and the commanded arm acceleration, for the controller's
-    RNEA) and ``a0`` (the platform's, arm zero, for the plant's), and the
-    work slots. Returns False if the target is on the pan axis (the
-    caller raises the IK's own error at ``work[W_TIME]``).
+    Fills, in ``io``: ``qp`` (Pinocchio's configuration), ``v``, ``a``
+    (platform acceleration and the commanded arm acceleration) for the
+    controller's RNEA; ``qp_plant``, ``v_plant``, ``a0`` (arm acceleration
+    zero) for the plant's CRBA and RNEA, whose platform the yaw disturbance
+    turns; and the work slots. Returns False if the target is on the pan
+    axis (the caller raises the IK's own error at ``work[W_TIME]``).
     """
+    qp, v, a, qpp, vp, a0, _, _, _, work, target = io
     pan, tilt, pan_rate, tilt_rate = y[0], y[1], y[2], y[3]
     x, yy, heading, speed, yaw_rate, acc, yaw_acc = platform_state(t, table.platform)
     work[W_TIME] = t
@@ -250,21 +253,46 @@ def prepare(t, y, table, qp, v, a, a0, work, target):
     a[0], a[1], a[2] = pax, pay, yaw_acc
     a[3] = pan_acc_des - kv_pan * (pan_rate - pan_rate_des) - kp_pan * pan_error
     a[4] = tilt_acc_des - kv_tilt * (tilt_rate - tilt_rate_des) - kp_tilt * tilt_error
-    a0[0], a0[1], a0[2], a0[3], a0[4] = pax, pay, yaw_acc, 0.0, 0.0
+    # The plant's platform: the yaw disturbance A / w^2 (1 - cos w t).
+    amplitude, omega = table.disturbance[0], table.disturbance[1]
+    offset = rate = turn_acc = 0.0
+    if amplitude != 0.0:
+        cw, sw = math.cos(omega * t), math.sin(omega * t)
+        offset = amplitude / (omega * omega) * (1.0 - cw)
+        rate = amplitude / omega * sw
+        turn_acc = amplitude * cw
+        qpp[2], qpp[3] = math.cos(heading + offset), math.sin(heading + offset)
+    else:
+        qpp[2], qpp[3] = c, s
+    work[W_PLANT_HEADING], work[W_HEADING_OFFSET] = heading + offset, offset
+    qpp[0], qpp[1], qpp[4], qpp[5], qpp[6] = x, yy, qp[4], qp[5], tilt
+    vp[0], vp[1], vp[2], vp[3], vp[4] = px, py, yaw_rate + rate, pan_rate, tilt_rate
+    a0[0], a0[1], a0[2], a0[3], a0[4] = pax, pay, yaw_acc + turn_acc, 0.0, 0.0
     return True
 
 
 @njit(cache=True)
-def arm_acceleration(tau, mass, bias):
+def arm_acceleration(tau, mass, bias, limits):
     """The plant: solve ``M_M q_M'' = tau_M - h_M`` (Eq. 17) for pan, tilt.
 
     Args:
-        tau: The controller's RNEA torques (the arm rows are applied).
+        tau: The controller's RNEA torques (the arm rows are commanded).
         mass: The plant's CRBA mass matrix (5 x 5).
         bias: The plant's RNEA at zero arm acceleration.
+        limits: ``(pan, tilt)`` effort limits [N m] (inf: none).
+
+    Returns:
+        ``(pan_acc, tilt_acc, applied pan torque, applied tilt torque)``.
     """
-    r_pan = tau[3] - bias[3]
-    r_tilt = tau[4] - bias[4]
+    applied_pan = min(max(tau[3], -limits[0]), limits[0])
+    applied_tilt = min(max(tau[4], -limits[1]), limits[1])
+    r_pan = applied_pan - bias[3]
+    r_tilt = applied_tilt - bias[4]
     m11, m12, m22 = mass[3, 3], mass[3, 4], mass[4, 4]
     det = m11 * m22 - m12 * m12
-    return (m22 * r_pan - m12 * r_tilt) / det, (m11 * r_tilt - m12 * r_pan) / det
+    return (
+        (m22 * r_pan - m12 * r_tilt) / det,
+        (m11 * r_tilt - m12 * r_pan) / det,
+        applied_pan,
+        applied_tilt,
+    )

@@ -7,6 +7,7 @@ exactly that time, as the reference path gives them), in one pass.
 
 from __future__ import annotations
 
+import math
 import time
 from typing import TYPE_CHECKING
 
@@ -39,14 +40,10 @@ def require_covered(simulation: PointingSimulation, schedule: GainSchedule) -> N
     checks = (
         (sc.controller.law == "computed_torque", "computed torque"),
         (sc.controller.rate == 0.0, "continuous control (controller.rate = 0)"),
-        (sc.actuators.limits == "none", "no torque limits"),
-        (simulation.disturbance is None, "no disturbance"),
         (not schedule.time_varying, "constant gains"),
         (
-            isinstance(dynamics, PinocchioArmDynamics)
-            and dynamics.model is simulation.robot.model
-            and sc.model_error.payload_mass == 0.0,
-            "the URDF's Pinocchio model in controller and plant (no model error)",
+            isinstance(dynamics, PinocchioArmDynamics),
+            "a Pinocchio model in the controller (arm.controller_model)",
         ),
         (simulation.robot.closed_form_pointing, "the paper's pan/tilt robot"),
     )
@@ -58,8 +55,8 @@ def require_covered(simulation: PointingSimulation, schedule: GainSchedule) -> N
         raise ScenarioError(
             "simulation.method",
             sc.simulation.method,
-            "'RK45', 'Radau' or 'LSODA' here: 'RK45-fast' covers the ideal "
-            "continuous loop on the paper's robot",
+            "'RK45', 'Radau' or 'LSODA' here: 'RK45-fast' covers continuous "
+            "computed torque on the paper's robot",
             f"this scenario needs more than it has: it takes {missing}",
         )
 
@@ -85,8 +82,15 @@ def run_fast(
         robot.parameters.pivot_height,
         schedule.at(0.0),
         simulation.limits,
+        simulation.torque_limits,
+        (
+            sc.disturbance.yaw_acceleration,
+            2.0 * math.pi * sc.disturbance.yaw_frequency,
+        ),
     )
-    loop = FastLoop(robot.model)
+    dynamics = simulation.controller_dynamics
+    assert isinstance(dynamics, PinocchioArmDynamics)
+    loop = FastLoop(dynamics.model, simulation.plant.model)
     y0 = np.array([*sc.arm.initial_position, *sc.arm.initial_velocity], dtype=float)
     start = time.perf_counter()
     solution = loop.integrate(

@@ -85,6 +85,9 @@ class LoopTable(NamedTuple):
         pivot_height: Pan/tilt pivot above the platform's reference point [m].
         gains: ``(kp_pan, kv_pan, kp_tilt, kv_tilt)`` [1/s^2, 1/s].
         limits: ``(pan_lower, pan_upper, tilt_lower, tilt_upper)`` [rad].
+        torque_limits: ``(pan, tilt)`` effort limits [N m] (inf: none).
+        disturbance: The plant's yaw disturbance ``(A [rad/s^2], w
+            [rad/s])`` (A = 0: none).
     """
 
     platform: PlatformTable
@@ -92,6 +95,8 @@ class LoopTable(NamedTuple):
     pivot_height: float
     gains: np.ndarray
     limits: np.ndarray
+    torque_limits: np.ndarray
+    disturbance: np.ndarray
 
 
 def covers(platform: PlatformTrajectory, target: TargetTrajectory) -> str | None:
@@ -161,8 +166,22 @@ def loop_table(
     pivot_height: float,
     gains: GainValues,
     limits: ArmRange,
+    torque_limits: tuple[float, float] | None = None,
+    disturbance: tuple[float, float] = (0.0, 1.0),
 ) -> LoopTable:
-    """All the compiled loop's constants for one run."""
+    """All the compiled loop's constants for one run.
+
+    Args:
+        platform: The platform's motion (a wheel drive).
+        target: The target's motion.
+        pivot_height: [m].
+        gains: Constant gains.
+        limits: The joints' position limits.
+        torque_limits: ``(pan, tilt)`` [N m] at which the applied torque
+            saturates (None: never).
+        disturbance: ``(A, w)`` of the plant's yaw disturbance ``A cos(w t)``
+            [rad/s^2, rad/s] (A = 0: none).
+    """
     return LoopTable(
         platform_table(platform),
         target_table(target),
@@ -172,4 +191,6 @@ def loop_table(
             [limits.pan_lower, limits.pan_upper, limits.tilt_lower, limits.tilt_upper],
             dtype=float,
         ),
+        np.array(torque_limits or (np.inf, np.inf), dtype=float),
+        np.array(disturbance, dtype=float),
     )

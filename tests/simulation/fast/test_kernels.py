@@ -34,6 +34,25 @@ TARGETS = {
 }
 
 
+def _io():
+    """The compiled loop's in-out arrays (as ``FastLoop`` makes them)."""
+    vectors = [np.zeros(n) for n in (7, 5, 5, 7, 5, 5, 5)]
+    qp, v, a, qpp, vp, a0, tau = vectors
+    return (
+        qp,
+        v,
+        a,
+        qpp,
+        vp,
+        a0,
+        tau,
+        np.zeros((5, 5)),
+        np.zeros(5),
+        np.zeros(kernels.WORK_SIZE),
+        np.zeros(9),
+    )
+
+
 def _times(rng, count=400):
     """Random times over the run and past the last knot and node, plus knots."""
     knots = [0.0, 2.0, 3.0, 4.0, 5.5, 6.5, 8.0, 9.0]
@@ -80,13 +99,13 @@ def test_the_reference_and_the_command_are_the_ik_s_and_eq_20_s(robot, kind):
     gains = GainValues(58.9, 15.4, 39.4, 12.5)
     table = loop_table(platform, target, 0.5, gains, limits)
     ik = PointingIK(target, 0.5)
-    qp, v, a, a0 = np.zeros(7), np.zeros(5), np.zeros(5), np.zeros(5)
-    work, scratch = np.zeros(kernels.WORK_SIZE), np.zeros(9)
+    io = _io()
+    qp, v, a, qpp, vp, a0, _, _, _, work, _ = io
     rng = np.random.default_rng(3)
     clamped = 0
     for t in _times(rng, 200):
         y = rng.uniform([-3, -1, -2, -2], [3, 1, 2, 2])
-        assert kernels.prepare(float(t), y, table, qp, v, a, a0, work, scratch)
+        assert kernels.prepare(float(t), y, table, io)
         p = platform.state(float(t))
         raw = ik.reference(p)
         reference = clamp_reference(raw, limits)
@@ -106,6 +125,10 @@ def test_the_reference_and_the_command_are_the_ik_s_and_eq_20_s(robot, kind):
             qp, robot.to_pinocchio([p.x, p.y, p.heading, *y[:2]])
         )
         np.testing.assert_array_equal(a0[3:], 0.0)
+        # No disturbance: the plant sees the controller's platform.
+        np.testing.assert_array_equal(qpp, qp)
+        np.testing.assert_array_equal(vp, v)
+        np.testing.assert_array_equal(a0[:3], a[:3])
     assert clamped > 10  # the range was narrow enough to matter
 
 
@@ -118,9 +141,7 @@ def test_the_target_on_the_pan_axis_is_refused(robot):
         GainValues(1, 1, 1, 1),
         ArmRange(),
     )
-    qp, v, a, a0 = np.zeros(7), np.zeros(5), np.zeros(5), np.zeros(5)
-    work, scratch = np.zeros(kernels.WORK_SIZE), np.zeros(9)
-    assert not kernels.prepare(0.0, np.zeros(4), table, qp, v, a, a0, work, scratch)
+    assert not kernels.prepare(0.0, np.zeros(4), table, _io())
     with pytest.raises(mp.PointingSingularityError):
         PointingIK([0.0, 0.0, 3.0], 0.5).reference(platform.state(0.0))
 
@@ -143,5 +164,15 @@ def test_one_rnea_is_the_computed_torque_and_the_plant_inverts_it(robot):
         bias = pin.rnea(model, data, qp, v, a0).copy()
         expected = mass[3:, 3:] @ a[3:] + bias[3:]
         np.testing.assert_allclose(tau[3:], expected, rtol=1e-12, atol=1e-12)
-        got = kernels.arm_acceleration(tau, mass, bias)
-        np.testing.assert_allclose(got, a[3:], rtol=1e-10, atol=1e-10)
+        unlimited = np.array([np.inf, np.inf])
+        got = kernels.arm_acceleration(tau, mass, bias, unlimited)
+        np.testing.assert_allclose(got[:2], a[3:], rtol=1e-10, atol=1e-10)
+        assert got[2:] == (tau[3], tau[4])
+        # Saturated: the applied torque is clipped, the solve uses it.
+        limits = np.abs(tau[3:]) / 2.0
+        pan_acc, tilt_acc, pan_tau, tilt_tau = kernels.arm_acceleration(
+            tau, mass, bias, limits
+        )
+        assert (pan_tau, tilt_tau) == tuple(np.sign(tau[3:]) * limits)
+        expected = np.linalg.solve(mass[3:, 3:], [pan_tau, tilt_tau] - bias[3:])
+        np.testing.assert_allclose((pan_acc, tilt_acc), expected, rtol=1e-10)
