@@ -89,6 +89,22 @@ class RecordedDrive:
         self._heading0 = h0
         self._end = self._point(self.end_time)
 
+    @property
+    def track(self) -> tuple[PiecewiseCubic, PiecewiseCubic, PiecewiseCubic]:
+        """The smoothed x(t), y(t) and unwrapped heading(t)."""
+        x, y, heading = self._track
+        return x, y, heading
+
+    @property
+    def distance(self) -> PiecewiseCubic:
+        """Path length driven s(t) along the record [m]."""
+        return self._distance
+
+    @property
+    def end_point(self) -> PathPoint:
+        """The path coordinates at the last record (constant speeds after)."""
+        return self._end
+
     def _evaluate(self, t: float) -> tuple[list[float], list[float], list[float]]:
         values, firsts, seconds = [], [], []
         for spline in self._track:

@@ -153,6 +153,26 @@ class WaypointDrive:
             {0.0, self.ramp_time, self.end_time - self.ramp_time, self.end_time, *times}
         )
 
+    @property
+    def curve(self) -> PiecewiseCubic:
+        """The path ``(x, y)`` as a cubic in the chord-length parameter u."""
+        return self._curve
+
+    @property
+    def arc_parameter(self) -> PiecewiseCubic:
+        """u(s): the curve's parameter at path length s (cubic Hermite)."""
+        return self._u_of_s
+
+    @property
+    def tangent_angles(self) -> tuple[list[float], list[float]]:
+        """The u grid and the unwrapped tangent angle on it [rad]."""
+        return list(self._grid_u), list(self._grid_angle)
+
+    @property
+    def cruise_time(self) -> float:
+        """Time at cruise speed, between the ramps [s]."""
+        return self._cruise_time
+
     def _tangent_norm(self, u: float) -> float:
         _, (dx, dy), _ = self._curve.evaluate(u)
         return math.hypot(dx, dy)

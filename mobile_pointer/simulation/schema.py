@@ -209,15 +209,23 @@ class Scenario:
         """The platform's motion on a robot with these wheels (R_w, b).
 
         Built once per platform section and wheel geometry (the position
-        tables take milliseconds; a sweep asks for the same one often),
-        except from a file, which is read every time.
+        tables take milliseconds, smoothing a record seconds; a sweep asks
+        for the same one often); from a file, once per version of the file
+        (its size and modification time).
         """
+        stamp: tuple[int, int] | None = None
         if self.platform.kind == "csv":
-            return _trajectory.__wrapped__(
-                self.platform, wheels.wheel_radius, wheels.track, self.base_dir
-            )
+            path = Path(self.platform.csv)
+            path = path if path.is_absolute() else self.base_dir / path
+            try:
+                status = path.stat()
+            except OSError:  # the drive names the file and the problem
+                return _trajectory.__wrapped__(
+                    self.platform, wheels.wheel_radius, wheels.track, self.base_dir
+                )
+            stamp = (status.st_mtime_ns, status.st_size)
         return _trajectory(
-            self.platform, wheels.wheel_radius, wheels.track, self.base_dir
+            self.platform, wheels.wheel_radius, wheels.track, self.base_dir, stamp
         )
 
     def target_trajectory(self) -> TargetTrajectory:
@@ -235,8 +243,13 @@ class Scenario:
 
 @functools.lru_cache(maxsize=64)
 def _trajectory(
-    platform: PlatformConfig, wheel_radius: float, track: float, base: Path
+    platform: PlatformConfig,
+    wheel_radius: float,
+    track: float,
+    base: Path,
+    stamp: tuple[int, int] | None = None,
 ) -> PlatformTrajectory:
+    """The trajectory (``stamp``: the route file's version, a cache key)."""
     drive = platform.drive(wheel_radius, track, base)
     return PlatformTrajectory(
         drive, getattr(drive, "start_pose", platform.initial_pose)

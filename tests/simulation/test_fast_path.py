@@ -4,6 +4,8 @@ M^-1 plant), on the same steps and adaptively."""
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 from scipy.integrate import RK45
@@ -13,6 +15,7 @@ from mobile_pointer.control import controller_for_law
 from mobile_pointer.simulation import ClosedLoop, PointingSimulation, design_gains
 from mobile_pointer.simulation.fast import FastLoop, loop_table
 
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 MOVING = {
     "velocity": {
         "kind": "velocity",
@@ -104,6 +107,34 @@ def test_saturated_torques_are_the_reference_run(robot):
     _assert_same_run(reference, fast)
 
 
+def test_a_waypoint_route_is_the_reference_run(robot):
+    route = {"kind": "waypoints", "waypoints": [[0, 0], [3, 1], [4, 4], [1, 6]]}
+    changes = {"platform": route, "target": {"position": [3.0, 3.0, 2.0]}}
+    _assert_same_run(*_both(robot, changes))
+
+
+def test_a_recorded_route_is_the_reference_run_to_the_integrators_error(robot):
+    """The smoothed record's third derivative jumps at every record, so last
+    bits change the steps: at rtol 1e-7 the two paths take 10004 and 10340
+    evaluations and differ by 2e-6 rad, each as far from a tight solution.
+    At rtol 1e-11 they agree to 7e-10 rad (over 10 s; 4 s here)."""
+    route = {"kind": "csv", "csv": str(EXAMPLES / "recorded_route.csv")}
+    changes = {
+        "platform": route,
+        "target": {"position": [3.0, 3.0, 2.0]},
+        "simulation": {"rtol": 1e-11, "atol": 1e-13, "duration": 4.0},
+        "gains": {"horizon": 4.0},
+    }
+    reference, fast = _both(robot, changes)
+    for column in ("pan", "tilt"):
+        difference = np.max(np.abs(fast.columns[column] - reference.columns[column]))
+        assert difference < 1e-8, column
+    for column in ("x", "y", "heading", "speed", "pan_des", "tilt_des", "target_x"):
+        np.testing.assert_allclose(
+            fast.columns[column], reference.columns[column], rtol=1e-12, atol=1e-12
+        )
+
+
 def test_a_target_out_of_range_is_clamped_as_on_the_reference(robot):
     reference, fast = _both(robot, {"target": {"position": [3.0, 1.0, -2.5]}})
     assert reference.unreachable_time > 1.0
@@ -161,17 +192,16 @@ def test_on_the_same_steps_the_trajectories_agree_to_1e_9_rad(robot):
     ("changes", "named"),
     [
         ({"controller": {"rate": 100.0}}, "continuous control"),
-        (
-            {"platform": {"kind": "waypoints", "waypoints": [[0, 0], [3, 0], [5, 2]]}},
-            "wheel-speed",
-        ),
+        ({"simulation": {"gains": "riccati_finite"}}, "constant gains"),
         ({"arm": {"controller_model": "analytic"}}, "Pinocchio model"),
     ],
 )
 def test_the_fast_path_refuses_what_it_does_not_cover(robot, changes, named):
-    scenario = mp.load_scenario({**changes, "simulation": {"method": "RK45-fast"}})
+    simulation = {**changes.pop("simulation", {}), "method": "RK45-fast"}
+    scenario = mp.load_scenario({**changes, "simulation": simulation})
     with pytest.raises(mp.ScenarioError) as info:
-        mp.simulate(robot, scenario)
+        gains = scenario.simulation.gains
+        mp.simulate(robot, scenario, "optimal" if gains == "both" else gains)
     assert info.value.name == "simulation.method"
     assert "'RK45'" in str(info.value)
     assert named in str(info.value)

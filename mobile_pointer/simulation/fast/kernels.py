@@ -1,10 +1,9 @@
 """The fused closed loop compiled by numba: everything but the Pinocchio calls.
 
 The same formulas as the Python classes, evaluated from :mod:`.tables`:
-the wheel drive (``WheelSpeedProfile.evaluate``, ``WheelDrive.path``), the
-x, y Hermite nodes (``PlatformTrajectory``), the target (``motion.targets``),
-the pointing IK (``PointingIK.reference``, Eq. 6 corrected), the clamp to the
-joint range and Eq. 20's commanded accelerations. :func:`prepare` leaves
+the platform and the target (:mod:`.motion`), the pointing IK
+(``PointingIK.reference``, Eq. 6 corrected), the clamp to the joint range
+and Eq. 20's commanded accelerations. :func:`prepare` leaves
 Pinocchio's inputs in place; the caller then runs one RNEA for the computed
 torque (Eqs. 18, 20: ``M_M v + h_M`` is the arm rows of
 ``rnea(q, q', (a_platform, v))``) and CRBA + RNEA for the plant, and
@@ -21,7 +20,7 @@ import numpy as np
 from numba import njit
 
 from ...pointing import MIN_HORIZONTAL_DISTANCE
-from .tables import FIXED, ORBIT, VELOCITY
+from .motion import platform_state, target_state
 
 __all__ = ["WORK_SIZE", "arm_acceleration", "prepare"]
 
@@ -42,127 +41,6 @@ def wrap(angle: float) -> float:
     """``wrap_angle``: to (-pi, pi]."""
     wrapped = angle - _TAU * np.rint(angle / _TAU)
     return math.pi if wrapped == -math.pi else wrapped
-
-
-@njit(cache=True)
-def platform_state(t, p):
-    """``PlatformTrajectory.state`` of a wheel drive (without s).
-
-    Returns:
-        ``(x, y, heading, speed, yaw_rate, acceleration, yaw_acceleration)``.
-    """
-    times = p.knot_times
-    n = times.shape[0]
-    i = np.searchsorted(times, t, side="right") - 1
-    if i >= n - 1:  # after the last knot: constant speeds
-        tau = t - times[n - 1]
-        wr, wl = p.right[n - 1], p.left[n - 1]
-        ar = p.angles[n - 1, 0] + wr * tau
-        al = p.angles[n - 1, 1] + wl * tau
-        dwr = dwl = 0.0
-    else:
-        t0 = times[i]
-        dt = times[i + 1] - t0
-        u = (t - t0) / dt
-        u2 = u * u
-        u3 = u2 * u
-        step = u3 * (10.0 + u * (-15.0 + 6.0 * u))
-        step_rate = 30.0 * u2 * (1.0 - u) ** 2 / dt
-        step_integral = dt * u3 * u * (2.5 + u * (-3.0 + u))
-        dr = p.right[i + 1] - p.right[i]
-        dl = p.left[i + 1] - p.left[i]
-        elapsed = t - t0
-        ar = p.angles[i, 0] + p.right[i] * elapsed + dr * step_integral
-        al = p.angles[i, 1] + p.left[i] * elapsed + dl * step_integral
-        wr = p.right[i] + dr * step
-        wl = p.left[i] + dl * step
-        dwr, dwl = dr * step_rate, dl * step_rate
-    heading = p.heading0 + p.ratio * (ar - al)
-    speed = p.half_radius * (wr + wl)
-    yaw_rate = p.ratio * (wr - wl)
-    acc = p.half_radius * (dwr + dwl)
-    yaw_acc = p.ratio * (dwr - dwl)
-    x, y = _position(t, p, heading, speed, yaw_rate)
-    return x, y, heading, speed, yaw_rate, acc, yaw_acc
-
-
-@njit(cache=True)
-def _position(t, p, heading, speed, yaw_rate):
-    nodes = p.node_times
-    m = nodes.shape[0]
-    if t >= nodes[m - 1]:  # a straight line or a circular arc
-        tau = t - nodes[m - 1]
-        half_turn = 0.5 * yaw_rate * tau
-        chord = speed * tau * (math.sin(half_turn) / half_turn if half_turn else 1.0)
-        mid = heading - half_turn
-        return (
-            p.node_x[m - 1, 0] + chord * math.cos(mid),
-            p.node_y[m - 1, 0] + chord * math.sin(mid),
-        )
-    k = np.searchsorted(nodes, t, side="right") - 1
-    h = nodes[k + 1] - nodes[k]
-    u = (t - nodes[k]) / h
-    u2 = u * u
-    u3 = u2 * u
-    h0 = 1.0 - u3 * (10.0 - 15.0 * u + 6.0 * u2)
-    b1 = h * u * (1.0 - u2 * (6.0 - 8.0 * u + 3.0 * u2))
-    b2 = h * h * 0.5 * u2 * (1.0 - u * (3.0 - 3.0 * u + u2))
-    b3 = 1.0 - h0
-    b4 = h * u3 * (-4.0 + 7.0 * u - 3.0 * u2)
-    b5 = h * h * 0.5 * u3 * (1.0 - 2.0 * u + u2)
-    nx, ny = p.node_x, p.node_y
-    x = (
-        h0 * nx[k, 0]
-        + b1 * nx[k, 1]
-        + b2 * nx[k, 2]
-        + b3 * nx[k + 1, 0]
-        + b4 * nx[k + 1, 1]
-        + b5 * nx[k + 1, 2]
-    )
-    y = (
-        h0 * ny[k, 0]
-        + b1 * ny[k, 1]
-        + b2 * ny[k, 2]
-        + b3 * ny[k + 1, 0]
-        + b4 * ny[k + 1, 1]
-        + b5 * ny[k + 1, 2]
-    )
-    return x, y
-
-
-@njit(cache=True)
-def target_state(t, g, out):
-    """The target's position, velocity, acceleration at t into ``out[0:9]``."""
-    v = g.values
-    out[:] = 0.0
-    if g.kind == FIXED:
-        out[0], out[1], out[2] = v[0], v[1], v[2]
-    elif g.kind == VELOCITY:
-        for j in range(3):
-            out[j] = v[j] + v[3 + j] * t
-            out[3 + j] = v[3 + j]
-    elif g.kind == ORBIT:
-        r, w = v[2], v[4]
-        angle = v[5] + w * t
-        c, s = math.cos(angle), math.sin(angle)
-        out[0], out[1], out[2] = v[0] + r * c, v[1] + r * s, v[3]
-        out[3], out[4] = -r * w * s, r * w * c
-        out[6], out[7] = -r * w * w * c, -r * w * w * s
-    else:  # a clamped cubic spline, at rest beyond its ends
-        breaks = g.breaks
-        if t <= breaks[0]:
-            out[0], out[1], out[2] = v[0], v[1], v[2]
-        elif t >= breaks[-1]:
-            out[0], out[1], out[2] = v[3], v[4], v[5]
-        else:
-            segments = g.coefficients.shape[0]
-            i = min(np.searchsorted(breaks, t, side="right") - 1, segments - 1)
-            h = t - breaks[i]
-            c = g.coefficients[i]
-            for j in range(3):
-                out[j] = ((c[0, j] * h + c[1, j]) * h + c[2, j]) * h + c[3, j]
-                out[3 + j] = (3.0 * c[0, j] * h + 2.0 * c[1, j]) * h + c[2, j]
-                out[6 + j] = 6.0 * c[0, j] * h + 2.0 * c[1, j]
 
 
 @njit(cache=True)

@@ -1,9 +1,10 @@
 """The fast path's inputs: a scenario's motion, target and gains as arrays.
 
-The compiled loop (:mod:`.kernels`) reads the platform and the target from
-the coefficients their Python classes already hold (wheel-speed knots and
-the x, y Hermite nodes; a target's position, velocity, orbit or spline), so
-it evaluates the very same formulas without calling back into Python.
+The compiled loop (:mod:`.motion`, :mod:`.kernels`) reads the platform and
+the target from the coefficients their Python classes already hold (a
+drive's wheel-speed knots or splines, the x, y Hermite nodes; a target's
+position, velocity, orbit or spline), so it evaluates the very same
+formulas without calling back into Python.
 """
 
 from __future__ import annotations
@@ -18,43 +19,90 @@ from ...motion import (
     FixedTarget,
     OrbitTarget,
     PlatformTrajectory,
+    RecordedDrive,
     TargetTrajectory,
+    WaypointDrive,
     WaypointTarget,
     WheelDrive,
 )
+from ...motion.piecewise import PiecewiseCubic
 
-__all__ = ["FIXED", "ORBIT", "SPLINE", "VELOCITY", "LoopTable", "loop_table"]
+__all__ = [
+    "FIXED",
+    "ORBIT",
+    "RECORDED",
+    "SPLINE",
+    "VELOCITY",
+    "WAYPOINTS",
+    "WHEELS",
+    "LoopTable",
+    "covers",
+    "loop_table",
+]
 
 #: Target kinds of :class:`TargetTable`.
 FIXED, VELOCITY, ORBIT, SPLINE = 0, 1, 2, 3
+#: Drive kinds of :class:`PlatformTable`.
+WHEELS, WAYPOINTS, RECORDED = 0, 1, 2
 
 
 class PlatformTable(NamedTuple):
-    """A wheel drive and its placement (``WheelDrive``, ``PlatformTrajectory``).
+    """A platform trajectory: its drive's numbers and the x, y nodes.
+
+    Fields a drive does not use hold a placeholder.
 
     Attributes:
-        knot_times: Wheel-speed knots [s].
-        right: Right-wheel speed at each knot [rad/s].
-        left: Left-wheel speed at each knot [rad/s].
-        angles: ``(right, left)`` wheel angle at each knot [rad], shape (n, 2).
-        half_radius: R_w / 2 [m].
-        ratio: R_w / b [1].
-        heading0: Heading at t = 0 [rad].
+        kind: ``WHEELS``, ``WAYPOINTS`` or ``RECORDED``.
+        heading0: The trajectory's heading at t = 0 [rad].
         node_times: Hermite nodes of x(t), y(t) [s].
         node_x: ``(x, dx/dt, d2x/dt2)`` at each node, shape (m, 3).
         node_y: The same for y.
+        knot_times: Wheels: the speed knots [s].
+        right: Wheels: right-wheel speed at each knot [rad/s].
+        left: Wheels: left-wheel speed at each knot [rad/s].
+        angles: Wheels: ``(right, left)`` angle at each knot [rad], (n, 2).
+        half_radius: Wheels: R_w / 2 [m].
+        ratio: Wheels: R_w / b [1].
+        scalars: Waypoints: cruise speed, ramp time, cruise time, end time,
+            length, the drive's start heading; a record: its end time in
+            slot 3, start heading in slot 5.
+        spline0_breaks: Break points of spline 0 (waypoints: the curve
+            ``(x, y)(u)``; a record: x(t)).
+        spline0: Its ``(c3, c2, c1, c0)`` per interval and component.
+        spline1_breaks: Spline 1 (waypoints: u(s); a record: y(t)).
+        spline1: Its coefficients.
+        spline2_breaks: Spline 2 (a record: heading(t)).
+        spline2: Its coefficients.
+        spline3_breaks: Spline 3 (a record: s(t)).
+        spline3: Its coefficients.
+        grid_u: Waypoints: the u grid of the unwrapped tangent angle.
+        grid_angle: Waypoints: that angle [rad].
+        end_point: A record: the path point at its end.
     """
 
+    kind: int
+    heading0: float
+    node_times: np.ndarray
+    node_x: np.ndarray
+    node_y: np.ndarray
     knot_times: np.ndarray
     right: np.ndarray
     left: np.ndarray
     angles: np.ndarray
     half_radius: float
     ratio: float
-    heading0: float
-    node_times: np.ndarray
-    node_x: np.ndarray
-    node_y: np.ndarray
+    scalars: np.ndarray
+    spline0_breaks: np.ndarray
+    spline0: np.ndarray
+    spline1_breaks: np.ndarray
+    spline1: np.ndarray
+    spline2_breaks: np.ndarray
+    spline2: np.ndarray
+    spline3_breaks: np.ndarray
+    spline3: np.ndarray
+    grid_u: np.ndarray
+    grid_angle: np.ndarray
+    end_point: np.ndarray
 
 
 class TargetTable(NamedTuple):
@@ -101,32 +149,86 @@ class LoopTable(NamedTuple):
 
 def covers(platform: PlatformTrajectory, target: TargetTrajectory) -> str | None:
     """None if the fast path covers this motion and target, else what it lacks."""
-    if not isinstance(platform.drive, WheelDrive):
-        return "a wheel-speed platform path (not a waypoint route or a record)"
+    if not isinstance(platform.drive, (WheelDrive, WaypointDrive, RecordedDrive)):
+        return "a wheel-speed, waypoint or recorded platform path"
     kinds = (FixedTarget, ConstantVelocityTarget, OrbitTarget, WaypointTarget)
     if not isinstance(target, kinds):
         return "a fixed, constant-velocity, orbit or waypoint target"
     return None
 
 
+def _spline(spline: PiecewiseCubic | None) -> tuple[np.ndarray, np.ndarray]:
+    if spline is None:
+        return np.zeros(2), np.zeros((1, 4, 1))
+    return np.array(spline.breaks, dtype=float), spline.coefficients
+
+
 def platform_table(platform: PlatformTrajectory) -> PlatformTable:
-    """The arrays of a wheel-driven platform trajectory."""
+    """The numbers of a platform trajectory and its drive."""
     drive = platform.drive
-    if not isinstance(drive, WheelDrive):
-        raise TypeError(f"a WheelDrive is needed, not {type(drive).__name__}")
-    profile = drive.profile
     node_times, node_x, node_y = platform.position_nodes
+    wheels: tuple = (np.zeros(2), np.zeros(2), np.zeros(2), np.zeros((2, 2)), 0.0, 0.0)
+    splines: list[PiecewiseCubic | None] = [None] * 4
+    scalars, grid_u, grid_angle = np.zeros(6), np.zeros(1), np.zeros(1)
+    end_point = np.zeros(6)
+    if isinstance(drive, WheelDrive):
+        kind = WHEELS
+        profile = drive.profile
+        wheels = (
+            np.array(profile.times, dtype=float),
+            np.array(profile.right, dtype=float),
+            np.array(profile.left, dtype=float),
+            np.array(profile.knot_angles, dtype=float).reshape(-1, 2),
+            0.5 * drive.wheel_radius,
+            drive.wheel_radius / drive.track,
+        )
+    elif isinstance(drive, WaypointDrive):
+        kind = WAYPOINTS
+        splines[:2] = [drive.curve, drive.arc_parameter]
+        scalars = np.array(
+            [
+                drive.cruise_speed,
+                drive.ramp_time,
+                drive.cruise_time,
+                drive.end_time,
+                drive.length,
+                drive.start_pose[2],
+            ]
+        )
+        grid_u, grid_angle = (np.array(v) for v in drive.tangent_angles)
+    elif isinstance(drive, RecordedDrive):
+        kind = RECORDED
+        splines = [*drive.track, drive.distance]
+        scalars[3], scalars[5] = drive.end_time, drive.start_pose[2]
+        end_point = np.array(drive.end_point, dtype=float)
+    else:
+        raise TypeError(f"no table for a {type(drive).__name__}")
+    (b0, s0), (b1, s1), (b2, s2), (b3, s3) = (_spline(s) for s in splines)
+    knot_times, right, left, angles, half_radius, ratio = wheels
     return PlatformTable(
-        np.array(profile.times, dtype=float),
-        np.array(profile.right, dtype=float),
-        np.array(profile.left, dtype=float),
-        np.array(profile.knot_angles, dtype=float).reshape(-1, 2),
-        0.5 * drive.wheel_radius,
-        drive.wheel_radius / drive.track,
+        kind,
         float(platform.initial_pose[2]),
         node_times,
         node_x,
         node_y,
+        knot_times,
+        right,
+        left,
+        angles,
+        half_radius,
+        ratio,
+        scalars,
+        b0,
+        s0,
+        b1,
+        s1,
+        b2,
+        s2,
+        b3,
+        s3,
+        grid_u,
+        grid_angle,
+        end_point,
     )
 
 

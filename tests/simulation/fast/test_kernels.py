@@ -3,6 +3,8 @@ platform motion, targets, pointing IK with its clamp, the plant's solve."""
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pinocchio as pin
 import pytest
@@ -16,13 +18,14 @@ from mobile_pointer.motion import (
     WaypointTarget,
 )
 from mobile_pointer.pointing import PointingIK
-from mobile_pointer.simulation.fast import kernels
+from mobile_pointer.simulation.fast import kernels, motion
 from mobile_pointer.simulation.fast.tables import (
     loop_table,
     platform_table,
     target_table,
 )
 
+EXAMPLES = Path(__file__).resolve().parents[3] / "examples"
 TARGETS = {
     "fixed": FixedTarget([4.0, 2.0, 3.0]),
     "velocity": ConstantVelocityTarget([4.0, 2.0, 3.0], [-0.3, 0.2, 0.05]),
@@ -53,18 +56,27 @@ def _io():
     )
 
 
-def _times(rng, count=400):
+def _times(rng, count=400, knots=(0.0, 2.0, 3.0, 4.0, 5.5, 6.5, 8.0, 9.0)):
     """Random times over the run and past the last knot and node, plus knots."""
-    knots = [0.0, 2.0, 3.0, 4.0, 5.5, 6.5, 8.0, 9.0]
-    return np.concatenate([rng.uniform(0.0, 14.0, count), knots, [0.5, 7.0, 9.0]])
+    return np.concatenate([rng.uniform(0.0, 30.0, count), knots, [0.5, 7.0, 9.0]])
 
 
-@pytest.mark.parametrize("pose", [(0.0, 0.0, 0.0), (3.0, -2.0, 2.5)])
-def test_the_platform_is_the_trajectory_s_own(robot, pose):
-    scenario = mp.load_scenario({"platform": {"initial_pose": list(pose)}})
+ROUTE = EXAMPLES / "recorded_route.csv"
+PLATFORMS = {
+    "wheels": {"initial_pose": [0.0, 0.0, 0.0]},
+    "wheels, posed": {"initial_pose": [3.0, -2.0, 2.5]},
+    "waypoints": {"kind": "waypoints", "waypoints": [[0, 0], [3, 1], [4, 4], [1, 6]]},
+    "recorded": {"kind": "csv", "csv": str(ROUTE)},
+}
+
+
+@pytest.mark.parametrize("name", sorted(PLATFORMS))
+def test_the_platform_is_the_trajectory_s_own(robot, name):
+    scenario = mp.load_scenario({"platform": PLATFORMS[name]})
     platform = scenario.platform_trajectory(robot)
     table = platform_table(platform)
-    for t in _times(np.random.default_rng(1)):
+    knots = platform.drive.knot_times
+    for t in _times(np.random.default_rng(1), knots=knots):
         p = platform.state(float(t))
         expected = (
             p.x,
@@ -75,7 +87,7 @@ def test_the_platform_is_the_trajectory_s_own(robot, pose):
             p.acceleration,
             p.yaw_acceleration,
         )
-        got = kernels.platform_state(float(t), table)
+        got = motion.platform_state(float(t), table)
         np.testing.assert_allclose(got, expected, rtol=1e-14, atol=1e-14)
 
 
@@ -85,7 +97,7 @@ def test_each_target_is_the_trajectory_s_own(kind):
     table = target_table(target)
     out = np.empty(9)
     for t in _times(np.random.default_rng(2)):
-        kernels.target_state(float(t), table, out)
+        motion.target_state(float(t), table, out)
         np.testing.assert_allclose(out, target.at(float(t)), rtol=1e-14, atol=1e-14)
 
 

@@ -1,0 +1,34 @@
+"""A recorded route is smoothed once per version of its file, not per run."""
+
+from __future__ import annotations
+
+import os
+import shutil
+from pathlib import Path
+
+import mobile_pointer as mp
+
+ROUTE = Path(__file__).resolve().parents[2] / "examples" / "recorded_route.csv"
+
+
+def test_the_same_file_is_smoothed_once_and_a_changed_one_again(robot, tmp_path):
+    route = tmp_path / "route.csv"
+    shutil.copy(ROUTE, route)
+    scenario = mp.load_scenario({"platform": {"kind": "csv", "csv": str(route)}})
+    first = scenario.platform_trajectory(robot)
+    assert scenario.platform_trajectory(robot) is first
+    # Shift every x by 1 m: the same size, a new modification time.
+    lines = route.read_text().splitlines()
+    header, rows = lines[0], [line.split(",") for line in lines[1:]]
+    names = header.split(",")
+    k = names.index("x")
+    for row in rows:
+        row[k] = f"{float(row[k]) + 1.0:.9f}"
+    route.write_text("\n".join([header, *(",".join(r) for r in rows)]) + "\n")
+    stat = route.stat()
+    os.utime(route, ns=(stat.st_atime_ns, stat.st_mtime_ns + 10**9))
+    second = scenario.platform_trajectory(robot)
+    assert second is not first
+    before, after = first.state(3.0), second.state(3.0)
+    assert abs((after.x - before.x) - 1.0) < 1e-6
+    assert abs(after.heading - before.heading) < 1e-9
