@@ -1,11 +1,12 @@
 """Sweep throughput on 1 and 2 local workers, and the engine's cost per case.
 
-    PYTHONPATH=. python benchmarks/sweeps.py [CASES]
+    PYTHONPATH=. python benchmarks/sweeps.py [CASES] [METHOD]
 
 Paper-length (10 s) cases with the optimal gains, initial arm states drawn at
-random. The engine's overhead per case is ``(workers x compute wall time -
-sum of the cases' own times) / cases``, the cluster's start-up excluded (it
-is reported on its own).
+random, integrated with ``simulation.method`` = METHOD (RK45 by default;
+RK45-fast for the compiled path). The engine's overhead per case is
+``(workers x compute wall time - sum of the cases' own times) / cases``, the
+cluster's start-up excluded (it is reported on its own).
 """
 
 from __future__ import annotations
@@ -19,13 +20,15 @@ from pathlib import Path
 SWEEP = """
 samples = {cases}
 seed = 7
+[base.simulation]
+method = "{method}"
 [[axis]]
 key = "arm.initial_position"
 uniform = [[-3.0, -0.4], [3.0, 1.0]]
 """
 
 
-def main(cases: int) -> dict:
+def main(cases: int, method: str = "RK45") -> dict:
     import pyarrow.parquet as pq
 
     from mobile_pointer.sweeps import EngineOptions, expand_cases, load_sweep
@@ -34,7 +37,7 @@ def main(cases: int) -> dict:
 
     with tempfile.TemporaryDirectory() as folder:
         path = Path(folder) / "sweep.toml"
-        path.write_text(SWEEP.format(cases=cases), encoding="utf-8")
+        path.write_text(SWEEP.format(cases=cases, method=method), encoding="utf-8")
         spec = load_sweep(path)
     todo = expand_cases(spec)
     run_batch([_task(todo[0], spec)])  # warm up the robot and the imports
@@ -43,6 +46,7 @@ def main(cases: int) -> dict:
     serial_s = time.perf_counter() - start
     result = {
         "cases": cases,
+        "method": method,
         "case_s": serial_s / cases,
         "serial_cases_per_s": cases / serial_s,
     }
@@ -72,4 +76,7 @@ def main(cases: int) -> dict:
 
 
 if __name__ == "__main__":  # worker processes import this file again
-    print(json.dumps(main(int(sys.argv[1]) if len(sys.argv) > 1 else 80), indent=2))
+    count = int(sys.argv[1]) if len(sys.argv) > 1 else 80
+    print(
+        json.dumps(main(count, sys.argv[2] if len(sys.argv) > 2 else "RK45"), indent=2)
+    )

@@ -1,12 +1,13 @@
 """Closed-loop simulation: prescribed platform, computed-torque arm (Section 5).
 
 The state ``(pan, tilt, pan_rate, tilt_rate)`` is integrated by
-Dormand-Prince 5(4) (``solve_ivp(method="RK45")``, or the scenario's
-``simulation.method``: the same on the fused loop, Radau, LSODA; discrete
-control piecewise between ticks) with
+Dormand-Prince 5(4) and sampled on a uniform grid from the dense output:
+on the reference path (:mod:`.reference_path`: ``solve_ivp`` with
 :class:`~mobile_pointer.simulation.closed_loop.ClosedLoop` as right-hand
-side, then sampled on a uniform grid from the dense output. Stiff loops are
-refused before they run (:mod:`~mobile_pointer.simulation.stiffness`).
+side, or Radau, LSODA, or discrete control piecewise between ticks), or on
+the compiled fast path (:mod:`.fast`, ``simulation.method = "RK45-fast"``).
+Stiff loops are refused before they run
+(:mod:`~mobile_pointer.simulation.stiffness`).
 """
 
 from __future__ import annotations

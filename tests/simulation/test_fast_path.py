@@ -113,12 +113,17 @@ def test_a_waypoint_route_is_the_reference_run(robot):
     _assert_same_run(*_both(robot, changes))
 
 
-def test_a_recorded_route_is_the_reference_run_to_the_integrators_error(robot):
+def test_a_recorded_route_is_the_reference_run_to_the_integrators_error(
+    robot, tmp_path
+):
     """The smoothed record's third derivative jumps at every record, so last
     bits change the steps: at rtol 1e-7 the two paths take 10004 and 10340
     evaluations and differ by 2e-6 rad, each as far from a tight solution.
     At rtol 1e-11 they agree to 7e-10 rad (over 10 s; 4 s here)."""
-    route = {"kind": "csv", "csv": str(EXAMPLES / "recorded_route.csv")}
+    lines = (EXAMPLES / "recorded_route.csv").read_text().splitlines()
+    record = tmp_path / "route.csv"  # every 4th record: quicker to smooth
+    record.write_text("\n".join(lines[:1] + lines[1::4]) + "\n")
+    route = {"kind": "csv", "csv": str(record)}
     changes = {
         "platform": route,
         "target": {"position": [3.0, 3.0, 2.0]},

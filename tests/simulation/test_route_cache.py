@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import os
-import shutil
 from pathlib import Path
 
 import mobile_pointer as mp
@@ -13,7 +12,8 @@ ROUTE = Path(__file__).resolve().parents[2] / "examples" / "recorded_route.csv"
 
 def test_the_same_file_is_smoothed_once_and_a_changed_one_again(robot, tmp_path):
     route = tmp_path / "route.csv"
-    shutil.copy(ROUTE, route)
+    lines = ROUTE.read_text().splitlines()
+    route.write_text("\n".join(lines[:1] + lines[1::4]) + "\n")  # quicker to smooth
     scenario = mp.load_scenario({"platform": {"kind": "csv", "csv": str(route)}})
     first = scenario.platform_trajectory(robot)
     assert scenario.platform_trajectory(robot) is first
