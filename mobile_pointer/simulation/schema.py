@@ -141,8 +141,7 @@ class SimulationConfig:
     method: str = key(
         "RK45",
         Choice(METHODS),
-        "integrator (RK45: Dormand-Prince, the paper; RK45-fast: the same, "
-        "compiled)",
+        "integrator (RK45: Dormand-Prince, the paper; RK45-fast: the same, compiled)",
     )
     rtol: float = key(1e-7, Real(Bound(1e-13, 1e-3)), "integrator rtol")
     atol: float = key(1e-9, Real(Bound(1e-15, 1e-3)), "integrator atol")
