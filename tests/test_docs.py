@@ -118,6 +118,8 @@ def test_every_derivation_names_a_module_that_points_back():
         "control/optimal.py",
         "control/riccati.py",
         "simulation/closed_loop.py",
+        "simulation/fast/kernels.py",
+        "simulation/fast/dp5.py",
         "paper/dh.py",
     ):
         assert "docs/derivations.md" in docstrings[f"mobile_pointer/{module}"], module

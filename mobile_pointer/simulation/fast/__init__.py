@@ -8,14 +8,13 @@ Pinocchio calls per evaluation in between.
 
 from .driver import FastLoop, FastSolution, SampleColumns
 from .path import require_covered, run_fast
-from .tables import LoopTable, covers, loop_table
+from .tables import LoopTable, loop_table
 
 __all__ = [
     "FastLoop",
     "FastSolution",
     "LoopTable",
     "SampleColumns",
-    "covers",
     "loop_table",
     "require_covered",
     "run_fast",

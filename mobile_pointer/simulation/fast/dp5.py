@@ -8,7 +8,7 @@ generator: it stops (yields 0) wherever the right-hand side needs
 Pinocchio, whose calls the Python driver makes on the same arrays, so a step
 pays no Python bookkeeping. Accepted steps are kept as
 ``(t, h, y (4), Q (4 x 4))`` rows, scipy's ``RkDenseOutput``; a full chunk
-yields 1 for the driver to keep it.
+yields 1 for the driver to keep it. See ``docs/derivations.md`` §15.
 """
 
 from __future__ import annotations

@@ -9,7 +9,7 @@ torque (Eqs. 18, 20: ``M_M v + h_M`` is the arm rows of
 ``rnea(q, q', (a_platform, v))``) and CRBA + RNEA for the plant, and
 :func:`arm_acceleration` solves the plant's 2 x 2 system (Eq. 17:
 ``M_M q_M'' = tau - h_M``, with h_M the arm rows of
-``rnea(q, q', (a_platform, 0))``).
+``rnea(q, q', (a_platform, 0))``). See ``docs/derivations.md`` §15.
 """
 
 from __future__ import annotations

@@ -16,16 +16,39 @@ import numpy as np
 from ...control import GainSchedule
 from ...dynamics import PinocchioArmDynamics
 from ...errors import ScenarioError
+from ...motion import (
+    ConstantVelocityTarget,
+    FixedTarget,
+    OrbitTarget,
+    PlatformTrajectory,
+    RecordedDrive,
+    TargetTrajectory,
+    WaypointDrive,
+    WaypointTarget,
+    WheelDrive,
+)
 from ..closed_loop import LoopSample
 from ..demands import peak_demands
 from ..run import JointPair, Sampled
 from .driver import FastLoop, SampleColumns
-from .tables import covers, loop_table
+from .tables import loop_table
 
 if TYPE_CHECKING:
     from ..runner import PointingSimulation
 
 __all__ = ["require_covered", "run_fast"]
+
+
+def _motion_covered(
+    platform: PlatformTrajectory, target: TargetTrajectory
+) -> str | None:
+    """None if the fast path covers this motion and target, else what it lacks."""
+    if not isinstance(platform.drive, (WheelDrive, WaypointDrive, RecordedDrive)):
+        return "a wheel-speed, waypoint or recorded platform path"
+    kinds = (FixedTarget, ConstantVelocityTarget, OrbitTarget, WaypointTarget)
+    if not isinstance(target, kinds):
+        return "a fixed, constant-velocity, orbit or waypoint target"
+    return None
 
 
 def require_covered(simulation: PointingSimulation, schedule: GainSchedule) -> None:
@@ -36,7 +59,7 @@ def require_covered(simulation: PointingSimulation, schedule: GainSchedule) -> N
     """
     sc = simulation.scenario
     dynamics = simulation.controller_dynamics
-    missing = covers(simulation.platform, simulation.target)
+    missing = _motion_covered(simulation.platform, simulation.target)
     checks = (
         (sc.controller.law == "computed_torque", "computed torque"),
         (sc.controller.rate == 0.0, "continuous control (controller.rate = 0)"),

@@ -9,6 +9,7 @@ formulas without calling back into Python.
 
 from __future__ import annotations
 
+import functools
 from typing import NamedTuple
 
 import numpy as np
@@ -36,7 +37,6 @@ __all__ = [
     "WAYPOINTS",
     "WHEELS",
     "LoopTable",
-    "covers",
     "loop_table",
 ]
 
@@ -147,24 +147,19 @@ class LoopTable(NamedTuple):
     disturbance: np.ndarray
 
 
-def covers(platform: PlatformTrajectory, target: TargetTrajectory) -> str | None:
-    """None if the fast path covers this motion and target, else what it lacks."""
-    if not isinstance(platform.drive, (WheelDrive, WaypointDrive, RecordedDrive)):
-        return "a wheel-speed, waypoint or recorded platform path"
-    kinds = (FixedTarget, ConstantVelocityTarget, OrbitTarget, WaypointTarget)
-    if not isinstance(target, kinds):
-        return "a fixed, constant-velocity, orbit or waypoint target"
-    return None
-
-
 def _spline(spline: PiecewiseCubic | None) -> tuple[np.ndarray, np.ndarray]:
     if spline is None:
         return np.zeros(2), np.zeros((1, 4, 1))
     return np.array(spline.breaks, dtype=float), spline.coefficients
 
 
+@functools.lru_cache(maxsize=64)
 def platform_table(platform: PlatformTrajectory) -> PlatformTable:
-    """The numbers of a platform trajectory and its drive."""
+    """The numbers of a platform trajectory and its drive.
+
+    Kept per trajectory object (the scenario keeps those per platform
+    section), so a sweep packs each route once.
+    """
     drive = platform.drive
     node_times, node_x, node_y = platform.position_nodes
     wheels: tuple = (np.zeros(2), np.zeros(2), np.zeros(2), np.zeros((2, 2)), 0.0, 0.0)
