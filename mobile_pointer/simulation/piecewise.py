@@ -22,7 +22,13 @@ from .closed_loop import ClosedLoop, HeldCommand, saturate
 from .conditions import Sensors
 from .run import uniform_times
 
-__all__ = ["DIVERGED_RATE", "DiscreteTrajectory", "UnstableLoopError", "run_discrete"]
+__all__ = [
+    "DIVERGED_RATE",
+    "DiscreteTrajectory",
+    "UnstableLoopError",
+    "run_discrete",
+    "unstable_loop",
+]
 
 #: Arm rate [rad/s] (100 times the URDF's velocity limit) beyond which the
 #: discrete loop is taken to be unstable and the run stops.
@@ -132,11 +138,16 @@ def run_discrete(
         out.rhs_evaluations += int(solution.nfev)
         state = solution.y[:, -1]
         if not np.all(np.abs(state[2:]) < DIVERGED_RATE):
-            raise UnstableLoopError(
-                "controller.rate",
-                rate,
-                "a rate (and latency) at which the closed loop is stable",
-                f"the arm's rate passed {DIVERGED_RATE:g} rad/s at t = {t1:.4g} s "
-                f"(latency {controller.latency_ticks} ticks)",
-            )
+            raise unstable_loop(rate, t1, controller.latency_ticks)
     return out
+
+
+def unstable_loop(rate: float, time: float, latency_ticks: int) -> UnstableLoopError:
+    """The error for an arm rate past ``DIVERGED_RATE`` by ``time`` [s]."""
+    return UnstableLoopError(
+        "controller.rate",
+        rate,
+        "a rate (and latency) at which the closed loop is stable",
+        f"the arm's rate passed {DIVERGED_RATE:g} rad/s at t = {time:.4g} s "
+        f"(latency {latency_ticks} ticks)",
+    )

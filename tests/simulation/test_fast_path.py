@@ -107,6 +107,62 @@ def test_saturated_torques_are_the_reference_run(robot):
     _assert_same_run(reference, fast)
 
 
+DISCRETE = {
+    "100 Hz": {"controller": {"rate": 100.0}},
+    "1 kHz, 2 ms latency": {
+        "controller": {"rate": 1000.0, "latency": 0.002},
+        "simulation": {"duration": 3.0},
+        "gains": {"horizon": 3.0},
+    },
+    "sensors": {
+        "controller": {"rate": 500.0},
+        "sensors": {
+            "encoder_counts": 4096,
+            "angle_noise": 1e-4,
+            "rate_noise": 1e-3,
+            "platform_noise": 0.01,
+            "seed": 3,
+        },
+    },
+    "PD + gravity, analytic model": {
+        "controller": {"rate": 200.0, "law": "pd_gravity"},
+        "arm": {"controller_model": "analytic"},
+    },
+}
+
+
+@pytest.mark.parametrize("name", sorted(DISCRETE))
+def test_discrete_control_is_the_reference_run(robot, name):
+    """Ticks in Python on both paths (the same sensors, IK and law); between
+    them only the plant, compiled: the same evaluations, 1e-16 rad."""
+    _assert_same_run(*_both(robot, DISCRETE[name]))
+
+
+def test_finite_horizon_gains_at_a_rate_and_saturation(robot):
+    changes = {"controller": {"rate": 200.0}, "actuators": {"limits": "urdf"}}
+    _assert_same_run(*_both(robot, changes, "riccati_finite"))
+
+
+@pytest.mark.parametrize("method", ["RK45", "RK45-fast"])
+def test_an_unstable_rate_is_refused_alike_on_both_paths(robot, method):
+    """Below the sampled PD's stability limit (7.7 Hz, tests/control)."""
+    scenario = mp.load_scenario(
+        {"controller": {"rate": 5.0}, "simulation": {"method": method}}
+    )
+    with pytest.raises(mp.ScenarioError) as info:
+        mp.simulate(robot, scenario)
+    assert info.value.name == "controller.rate"
+    assert "rad/s at t = " in str(info.value)
+
+
+def test_a_real_head_is_refused(robot):
+    scenario = mp.load_scenario({"simulation": {"method": "RK45-fast"}})
+    with pytest.raises(mp.ScenarioError) as info:
+        mp.simulate(mp.load_robot("tiago"), scenario)
+    assert info.value.name == "simulation.method"
+    assert "the paper's pan/tilt robot" in str(info.value)
+
+
 def test_a_waypoint_route_is_the_reference_run(robot):
     route = {"kind": "waypoints", "waypoints": [[0, 0], [3, 1], [4, 4], [1, 6]]}
     changes = {"platform": route, "target": {"position": [3.0, 3.0, 2.0]}}
@@ -196,7 +252,10 @@ def test_on_the_same_steps_the_trajectories_agree_to_1e_9_rad(robot):
 @pytest.mark.parametrize(
     ("changes", "named"),
     [
-        ({"controller": {"rate": 100.0}}, "continuous control"),
+        (
+            {"controller": {"law": "pd_gravity"}},
+            "computed torque (or a controller.rate)",
+        ),
         ({"simulation": {"gains": "riccati_finite"}}, "constant gains"),
         ({"arm": {"controller_model": "analytic"}}, "Pinocchio model"),
     ],

@@ -18,16 +18,18 @@ import math
 import numpy as np
 from numba import njit
 
+from ..piecewise import DIVERGED_RATE
 from .kernels import (
-    W_HEADING_OFFSET,
-    W_PLANT_HEADING,
+    W_HELD,
+    W_TICK_STATE,
     W_TIME,
     arm_acceleration,
     prepare,
-    wrap,
+    prepare_plant,
+    solve_arm,
 )
 
-__all__ = ["STEP_COLUMNS", "dense", "integrate", "sample"]
+__all__ = ["STEP_COLUMNS", "integrate"]
 
 #: Columns of a step row: t, h, y (4), Q (4 x 4, row-major).
 STEP_COLUMNS = 22
@@ -93,8 +95,36 @@ def _rms_scaled(values, scale):
 
 
 @njit(cache=True)
-def integrate(t0, t1, y0, rtol, atol, table, io, chunk, status):
-    """Integrate the fused loop from t0 to t1 [s] (a generator; see module).
+def _begin(t, y, table, io, held):
+    """Pinocchio's inputs at (t, y): the whole loop, or the plant alone."""
+    if held:
+        prepare_plant(t, y, table, io)
+        return True
+    return prepare(t, y, table, io)
+
+
+@njit(cache=True)
+def _derivative(y, io, limits, held, out):
+    """``d/dt (pan, tilt, pan_rate, tilt_rate)`` once Pinocchio has run."""
+    tau, mass, bias, work = io[6], io[7], io[8], io[9]
+    if held:
+        pan_acc, tilt_acc = solve_arm(work[W_HELD], work[W_HELD + 1], mass, bias)
+    else:
+        pan_acc, tilt_acc, _, _ = arm_acceleration(tau, mass, bias, limits)
+    out[0], out[1], out[2], out[3] = y[2], y[3], pan_acc, tilt_acc
+
+
+@njit(cache=True)
+def integrate(t0, t1, y0, rtol, atol, table, io, chunk, status, ticks):
+    """Integrate from t0 to t1 [s] (a generator; see the module).
+
+    With no ticks, the whole loop from t0, the first step chosen as scipy
+    does. With controller ticks (``run_discrete``'s), one integration per
+    interval from each tick, its first step the interval: at each tick it
+    leaves the state in ``work[W_TICK_STATE:]`` and yields 2 for the driver
+    to put the held, applied torques in ``work[W_HELD:]``; between ticks
+    only the plant runs (yields 3), and a rate past ``diverged`` (status
+    error 3) stops it.
 
     Args:
         t0: Start time [s].
@@ -109,177 +139,129 @@ def integrate(t0, t1, y0, rtol, atol, table, io, chunk, status):
             ``data.tau``, and scratch.
         chunk: Rows for accepted steps (``STEP_COLUMNS`` wide).
         status: ``S_COUNT``, ``S_EVALUATIONS``, ``S_ERROR`` slots.
+        ticks: Controller tick times [s] (empty: continuous control).
     """
-    tau, mass, bias, work = io[6], io[7], io[8], io[9]
+    work = io[9]
     limits = table.torque_limits
+    held = ticks.shape[0] > 0
+    code = 3 if held else 0
     K = np.zeros((7, 4))
     y = y0.copy()
+    f = np.empty(4)
+    f1 = np.empty(4)
     y_stage = np.empty(4)
     y_new = np.empty(4)
     scale = np.empty(4)
     status[S_COUNT] = 0
     status[S_ERROR] = 0
-    if not prepare(t0, y, table, io):
-        status[S_ERROR] = 1
-        return
-    yield 0
-    pan_acc, tilt_acc, _, _ = arm_acceleration(tau, mass, bias, limits)
-    f = np.array([y[2], y[3], pan_acc, tilt_acc])
-    # scipy's select_initial_step (order 4 + 1).
-    for j in range(4):
-        scale[j] = atol + abs(y[j]) * rtol
-    d0 = _rms_scaled(y, scale)
-    d1 = _rms_scaled(f, scale)
-    h0 = 1e-6 if d0 < 1e-5 or d1 < 1e-5 else 0.01 * d0 / d1
-    h0 = min(h0, t1 - t0)
-    for j in range(4):
-        y_stage[j] = y[j] + h0 * f[j]
-    if not prepare(t0 + h0, y_stage, table, io):
-        status[S_ERROR] = 1
-        return
-    yield 0
-    pan_acc, tilt_acc, _, _ = arm_acceleration(tau, mass, bias, limits)
-    f1 = np.array([y_stage[2], y_stage[3], pan_acc, tilt_acc])
-    d2 = _rms_scaled(f1 - f, scale) / h0
-    if d1 <= 1e-15 and d2 <= 1e-15:
-        h1 = max(1e-6, h0 * 1e-3)
-    else:
-        h1 = (0.01 / max(d1, d2)) ** (1.0 / 5.0)
-    h_abs = min(100.0 * h0, h1, t1 - t0)
-    evaluations = 2
-    t = t0
-    while t < t1:
-        min_step = 10.0 * abs(np.nextafter(t, np.inf) - t)
-        h_abs = max(h_abs, min_step)
-        rejected = False
-        while True:
-            if h_abs < min_step:
-                status[S_ERROR] = 2
-                work[W_TIME] = t
+    evaluations = 0
+    intervals = ticks.shape[0] if held else 1
+    for k in range(intervals):
+        start, end = t0, t1
+        if held:
+            start = ticks[k]
+            end = ticks[k + 1] if k + 1 < intervals else t1
+            work[W_TIME] = start
+            work[W_TICK_STATE : W_TICK_STATE + 4] = y
+            yield 2  # the driver runs the controller and holds its torque
+            if end <= start and k > 0:
+                break  # a last tick at t1: its command is kept, not run
+            end = max(end, np.nextafter(start, np.inf))
+        if not _begin(start, y, table, io, held):
+            status[S_ERROR] = 1
+            status[S_EVALUATIONS] = evaluations
+            return
+        yield code
+        _derivative(y, io, limits, held, f)
+        evaluations += 1
+        if held:
+            h_abs = end - start  # solve_ivp's first_step
+        else:  # scipy's select_initial_step (order 4 + 1)
+            for j in range(4):
+                scale[j] = atol + abs(y[j]) * rtol
+            d0 = _rms_scaled(y, scale)
+            d1 = _rms_scaled(f, scale)
+            h0 = 1e-6 if d0 < 1e-5 or d1 < 1e-5 else 0.01 * d0 / d1
+            h0 = min(h0, end - start)
+            for j in range(4):
+                y_stage[j] = y[j] + h0 * f[j]
+            if not _begin(start + h0, y_stage, table, io, held):
+                status[S_ERROR] = 1
                 status[S_EVALUATIONS] = evaluations
                 return
-            t_new = min(t + h_abs, t1)
-            h = t_new - t
-            h_abs = abs(h)
-            K[0, :] = f
-            for s in range(1, 7):
-                for j in range(4):
-                    acc = 0.0
-                    for m in range(s):
-                        acc += K[m, j] * _A[s, m]
-                    y_stage[j] = y[j] + acc * h
-                if not prepare(t + _C[s] * h, y_stage, table, io):
-                    status[S_ERROR] = 1
+            yield code
+            _derivative(y_stage, io, limits, held, f1)
+            evaluations += 1
+            d2 = _rms_scaled(f1 - f, scale) / h0
+            if d1 <= 1e-15 and d2 <= 1e-15:
+                h1 = max(1e-6, h0 * 1e-3)
+            else:
+                h1 = (0.01 / max(d1, d2)) ** (1.0 / 5.0)
+            h_abs = min(100.0 * h0, h1, end - start)
+        t = start
+        while t < end:
+            min_step = 10.0 * abs(np.nextafter(t, np.inf) - t)
+            h_abs = max(h_abs, min_step)
+            rejected = False
+            while True:
+                if h_abs < min_step:
+                    status[S_ERROR] = 2
+                    work[W_TIME] = t
                     status[S_EVALUATIONS] = evaluations
                     return
-                yield 0
-                pan_acc, tilt_acc, _, _ = arm_acceleration(tau, mass, bias, limits)
-                K[s, 0], K[s, 1], K[s, 2], K[s, 3] = (
-                    y_stage[2],
-                    y_stage[3],
-                    pan_acc,
-                    tilt_acc,
-                )
-                if s == 6:
-                    y_new[:] = y_stage
-            evaluations += 6
-            total = 0.0
-            for j in range(4):
-                err = 0.0
-                for m in range(7):
-                    err += K[m, j] * _E[m]
-                sc = atol + max(abs(y[j]), abs(y_new[j])) * rtol
-                r = err * h / sc
-                total += r * r
-            error = math.sqrt(total / 4.0)
-            if error < 1.0:
-                if error == 0.0:
-                    factor = 10.0
-                else:
-                    factor = min(10.0, 0.9 * error ** (-1.0 / 5.0))
-                if rejected:
-                    factor = min(1.0, factor)
-                h_abs *= factor
-                break
-            h_abs *= max(0.2, 0.9 * error ** (-1.0 / 5.0))
-            rejected = True
-        if status[S_COUNT] == chunk.shape[0]:
-            yield 1  # the driver keeps the full chunk
-            status[S_COUNT] = 0
-        row = chunk[status[S_COUNT]]
-        row[0], row[1] = t, h
-        row[2:6] = y
-        Q = K.T @ _P
-        row[6:22] = Q.ravel()
-        status[S_COUNT] += 1
-        t = t_new
-        y[:] = y_new
-        f[:] = K[6]
-    status[S_EVALUATIONS] = evaluations
-
-
-@njit(cache=True)
-def _dense_one(steps, t, out):
-    """Scipy's OdeSolution at t: the step found as it finds it, then Q."""
-    n = steps.shape[0]
-    k = min(max(np.searchsorted(steps[:, 0], t, side="left") - 1, 0), n - 1)
-    row = steps[k]
-    x = (t - row[0]) / row[1]
-    powers = np.empty(4)
-    powers[0] = x
-    for j in range(1, 4):
-        powers[j] = powers[j - 1] * x
-    for j in range(4):
-        acc = 0.0
-        for m in range(4):
-            acc += row[6 + 4 * j + m] * powers[m]
-        out[j] = row[1] * acc + row[2 + j]
-
-
-@njit(cache=True)
-def dense(steps, times):
-    """The state at each time from the steps' dense output, shape (4, n)."""
-    out = np.empty((4, times.shape[0]))
-    state = np.empty(4)
-    for k in range(times.shape[0]):
-        _dense_one(steps, times[k], state)
-        out[:, k] = state
-    return out
-
-
-@njit(cache=True)
-def sample(times, steps, table, io, rows, status):
-    """The loop at each output time, from the dense state (a generator).
-
-    Row columns: ``LoopSample``'s 21 fields, then pan, tilt, their rates,
-    the target's x, y, z, the reach flag, the platform's acceleration and
-    yaw acceleration.
-    """
-    tau, mass, bias, work = io[6], io[7], io[8], io[9]
-    limits = table.torque_limits
-    y = np.empty(4)
-    status[S_ERROR] = 0
-    for k in range(times.shape[0]):
-        _dense_one(steps, times[k], y)
-        if not prepare(times[k], y, table, io):
-            status[S_ERROR] = 1
+                t_new = min(t + h_abs, end)
+                h = t_new - t
+                h_abs = abs(h)
+                K[0, :] = f
+                for s in range(1, 7):
+                    for j in range(4):
+                        acc = 0.0
+                        for m in range(s):
+                            acc += K[m, j] * _A[s, m]
+                        y_stage[j] = y[j] + acc * h
+                    if not _begin(t + _C[s] * h, y_stage, table, io, held):
+                        status[S_ERROR] = 1
+                        status[S_EVALUATIONS] = evaluations
+                        return
+                    yield code
+                    _derivative(y_stage, io, limits, held, K[s])
+                y_new[:] = y_stage  # the seventh stage is at y_new
+                evaluations += 6
+                total = 0.0
+                for j in range(4):
+                    err = 0.0
+                    for m in range(7):
+                        err += K[m, j] * _E[m]
+                    sc = atol + max(abs(y[j]), abs(y_new[j])) * rtol
+                    r = err * h / sc
+                    total += r * r
+                error = math.sqrt(total / 4.0)
+                if error < 1.0:
+                    if error == 0.0:
+                        factor = 10.0
+                    else:
+                        factor = min(10.0, 0.9 * error ** (-1.0 / 5.0))
+                    if rejected:
+                        factor = min(1.0, factor)
+                    h_abs *= factor
+                    break
+                h_abs *= max(0.2, 0.9 * error ** (-1.0 / 5.0))
+                rejected = True
+            if status[S_COUNT] == chunk.shape[0]:
+                yield 1  # the driver keeps the full chunk
+                status[S_COUNT] = 0
+            row = chunk[status[S_COUNT]]
+            row[0], row[1] = t, h
+            row[2:6] = y
+            Q = K.T @ _P
+            row[6:22] = Q.ravel()
+            status[S_COUNT] += 1
+            t = t_new
+            y[:] = y_new
+            f[:] = K[6]
+        if held and not (abs(y[2]) < DIVERGED_RATE and abs(y[3]) < DIVERGED_RATE):
+            status[S_ERROR] = 3
+            work[W_TIME] = end
+            status[S_EVALUATIONS] = evaluations
             return
-        yield 0
-        pan_acc, tilt_acc, applied_pan, applied_tilt = arm_acceleration(
-            tau, mass, bias, limits
-        )
-        row = rows[k]
-        row[0:5] = work[0:5]  # x, y, heading, speed, yaw rate
-        row[2] = work[W_PLANT_HEADING]  # the plant's heading (disturbed)
-        row[5:11] = work[7:13]  # the reference
-        row[11], row[12] = tau[3], tau[4]
-        row[13], row[14] = work[13], work[14]  # the errors
-        if work[W_HEADING_OFFSET] != 0.0:  # against the plant's heading
-            row[13] = wrap(work[13] + work[W_HEADING_OFFSET])
-        row[15], row[16] = pan_acc, tilt_acc
-        row[17], row[18] = y[0], y[1]  # measured: the true state
-        row[19], row[20] = applied_pan, applied_tilt
-        row[21:25] = y
-        row[25:28] = work[15:18]
-        row[28] = work[18]
-        row[29], row[30] = work[5], work[6]
+    status[S_EVALUATIONS] = evaluations

@@ -9,17 +9,19 @@ converted or allocated per evaluation.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import NamedTuple
 
 import numpy as np
 import pinocchio as pin
 
 from ..run import PanAxisCrossingError
-from .dp5 import S_ERROR, S_EVALUATIONS, STEP_COLUMNS, dense, integrate, sample
-from .kernels import W_TIME, WORK_SIZE
+from .dp5 import S_ERROR, S_EVALUATIONS, STEP_COLUMNS, integrate
+from .kernels import W_HELD, W_TICK_STATE, W_TIME, WORK_SIZE
+from .rows import dense, sample
 from .tables import LoopTable
 
-__all__ = ["FastLoop", "FastSolution", "PanAxisCrossingError", "SampleColumns"]
+__all__ = ["DivergedError", "FastLoop", "FastSolution", "SampleColumns"]
 
 _CHUNK = 1024  # accepted steps kept per chunk
 #: Extra columns of :func:`sample_fast` after ``LoopSample``'s 21.
@@ -104,14 +106,28 @@ class FastLoop:
         y0: np.ndarray,
         rtol: float,
         atol: float,
+        ticks: np.ndarray | None = None,
+        on_tick: Callable[[float, np.ndarray], tuple[float, float]] | None = None,
     ) -> FastSolution:
         """Integrate from 0 to ``duration`` [s] from the state y0.
 
+        Args:
+            table: The run's constants.
+            duration: [s].
+            y0: ``(pan, tilt, pan_rate, tilt_rate)`` at t = 0.
+            rtol: Relative tolerance.
+            atol: Absolute tolerance.
+            ticks: Controller tick times [s], for discrete control.
+            on_tick: ``(t, state) -> (pan, tilt)`` torques [N m] applied
+                (held and saturated) until the next tick.
+
         Raises:
             PanAxisCrossingError: If the target comes onto the pan axis.
+            DivergedError: If an arm rate passes ``DIVERGED_RATE`` (ticks).
             RuntimeError: If the step size underflows.
         """
         io, status = self._space
+        work = io[9]
         chunk = np.empty((_CHUNK, STEP_COLUMNS))
         kept: list[np.ndarray] = []
         model, controller = self.model, self.controller
@@ -120,21 +136,44 @@ class FastLoop:
         qpp, vp = self.qp_plant, self.v_plant
         rnea, crba = pin.rnea, pin.crba
         y = np.asarray(y0, dtype=float)
-        for code in integrate(0.0, duration, y, rtol, atol, table, io, chunk, status):
-            if code:
-                kept.append(chunk.copy())
-            else:
+        tick_times = np.zeros(0) if ticks is None else np.asarray(ticks, dtype=float)
+        steps = integrate(
+            0.0, duration, y, rtol, atol, table, io, chunk, status, tick_times
+        )
+        for code in steps:
+            if code == 0:
                 rnea(model, controller, qp, v, a)
                 crba(plant_model, plant, qpp)
                 rnea(plant_model, plant, qpp, vp, a0)
-        self._raise_on(status, io[9])
+            elif code == 3:  # between ticks: the plant alone
+                crba(plant_model, plant, qpp)
+                rnea(plant_model, plant, qpp, vp, a0)
+            elif code == 2:
+                assert on_tick is not None
+                state = work[W_TICK_STATE : W_TICK_STATE + 4].copy()
+                work[W_HELD], work[W_HELD + 1] = on_tick(float(work[W_TIME]), state)
+            else:
+                kept.append(chunk.copy())
+        self._raise_on(status, work)
         kept.append(chunk[: status[0]].copy())
         return FastSolution(np.concatenate(kept), int(status[S_EVALUATIONS]))
 
     def sample(
-        self, table: LoopTable, solution: FastSolution, times: np.ndarray
+        self,
+        table: LoopTable,
+        solution: FastSolution,
+        times: np.ndarray,
+        held: np.ndarray | None = None,
     ) -> np.ndarray:
         """The loop at each time: shape (n, 21 + len(SampleColumns)).
+
+        Args:
+            table: The run's constants.
+            solution: The integration.
+            times: Output times [s].
+            held: For discrete control, one row per time: the commanded pan
+                and tilt torques in force [N m] and the angles measured at
+                their tick [rad].
 
         Raises:
             PanAxisCrossingError: If the target is on the pan axis at a time.
@@ -146,8 +185,16 @@ class FastLoop:
         qp, v, a, a0 = self.qp, self.v, self.a, self.a0
         qpp, vp = self.qp_plant, self.v_plant
         rnea, crba = pin.rnea, pin.crba
-        steps = solution.steps
-        for _ in sample(np.asarray(times, dtype=float), steps, table, io, rows, status):
+        held_rows = np.zeros((0, 4)) if held is None else np.asarray(held, dtype=float)
+        for _ in sample(
+            np.asarray(times, dtype=float),
+            solution.steps,
+            table,
+            io,
+            rows,
+            status,
+            held_rows,
+        ):
             rnea(model, controller, qp, v, a)
             crba(plant_model, plant, qpp)
             rnea(plant_model, plant, qpp, vp, a0)
@@ -160,3 +207,13 @@ class FastLoop:
             raise PanAxisCrossingError(float(work[W_TIME]))
         if status[S_ERROR] == 2:
             raise RuntimeError(f"step size too small at t = {work[W_TIME]}")
+        if status[S_ERROR] == 3:
+            raise DivergedError(float(work[W_TIME]))
+
+
+class DivergedError(Exception):
+    """An arm rate passed ``DIVERGED_RATE`` by ``time`` [s] (a tick's end)."""
+
+    def __init__(self, time: float) -> None:
+        super().__init__(f"the arm's rate diverged by t = {time:.4g} s")
+        self.time = time

@@ -22,11 +22,17 @@ from numba import njit
 from ...pointing import MIN_HORIZONTAL_DISTANCE
 from .motion import platform_state, target_state
 
-__all__ = ["WORK_SIZE", "arm_acceleration", "prepare"]
+__all__ = [
+    "WORK_SIZE",
+    "arm_acceleration",
+    "prepare",
+    "prepare_plant",
+    "solve_arm",
+]
 
 _TAU = 2.0 * math.pi
 #: Slots of the work array :func:`prepare` fills (see ``_W_*``).
-WORK_SIZE = 24
+WORK_SIZE = 28
 # Work slots: platform state, reference, errors, target, reach flag.
 W_X, W_Y, W_HEADING, W_SPEED, W_YAW_RATE, W_ACC, W_YAW_ACC = range(7)
 W_REFERENCE = 7  # 6 slots: pan, tilt, their rates, their accelerations
@@ -34,6 +40,8 @@ W_PAN_ERROR, W_TILT_ERROR = 13, 14
 W_TARGET = 15  # 3 slots
 W_REACHED, W_TIME = 18, 19
 W_PLANT_HEADING, W_HEADING_OFFSET = 20, 21
+W_TICK_STATE = 22  # 4 slots: the state at a controller tick
+W_HELD = 26  # 2 slots: the applied (held, saturated) pan and tilt torques
 
 
 @njit(cache=True)
@@ -44,18 +52,18 @@ def wrap(angle: float) -> float:
 
 
 @njit(cache=True)
-def prepare(t, y, table, io):
-    """Platform, target, IK, clamp and law at (t, y); Pinocchio's inputs.
+def prepare_plant(t, y, table, io):
+    """The platform at t and the plant's Pinocchio inputs for the state y.
 
-    Fills, in ``io``: ``qp`` (Pinocchio's configuration), ``v``, ``a``
-    (platform acceleration and the commanded arm acceleration) for the
-    controller's RNEA; ``qp_plant``, ``v_plant``, ``a0`` (arm acceleration
-    zero) for the plant's CRBA and RNEA, whose platform the yaw disturbance
-    turns; and the work slots. Returns False if the target is on the pan
-    axis (the caller raises the IK's own error at ``work[W_TIME]``).
+    Fills ``qp_plant``, ``v_plant``, ``a0`` (arm acceleration zero) for the
+    plant's CRBA and RNEA, whose platform the yaw disturbance turns, and
+    the platform's work slots.
+
+    Returns:
+        ``(x, y, heading, speed, yaw_rate, acc, yaw_acc, cos, sin of the
+        heading, world acceleration x, y)``.
     """
-    qp, v, a, qpp, vp, a0, _, _, _, work, target = io
-    pan, tilt, pan_rate, tilt_rate = y[0], y[1], y[2], y[3]
+    qpp, vp, a0, work = io[3], io[4], io[5], io[9]
     x, yy, heading, speed, yaw_rate, acc, yaw_acc = platform_state(t, table.platform)
     work[W_TIME] = t
     work[W_X], work[W_Y], work[W_HEADING] = x, yy, heading
@@ -65,6 +73,44 @@ def prepare(t, y, table, io):
         acc,
         yaw_acc,
     )
+    c, s = math.cos(heading), math.sin(heading)
+    centripetal = speed * yaw_rate
+    pax, pay = acc * c - centripetal * s, acc * s + centripetal * c
+    # The plant's platform: the yaw disturbance A / w^2 (1 - cos w t).
+    amplitude, omega = table.disturbance[0], table.disturbance[1]
+    offset = rate = turn_acc = 0.0
+    if amplitude != 0.0:
+        cw, sw = math.cos(omega * t), math.sin(omega * t)
+        offset = amplitude / (omega * omega) * (1.0 - cw)
+        rate = amplitude / omega * sw
+        turn_acc = amplitude * cw
+        qpp[2], qpp[3] = math.cos(heading + offset), math.sin(heading + offset)
+    else:
+        qpp[2], qpp[3] = c, s
+    work[W_PLANT_HEADING], work[W_HEADING_OFFSET] = heading + offset, offset
+    qpp[0], qpp[1] = x, yy
+    qpp[4], qpp[5], qpp[6] = math.cos(y[0]), math.sin(y[0]), y[1]
+    vp[0], vp[1], vp[2] = speed * c, speed * s, yaw_rate + rate
+    vp[3], vp[4] = y[2], y[3]
+    a0[0], a0[1], a0[2], a0[3], a0[4] = pax, pay, yaw_acc + turn_acc, 0.0, 0.0
+    return x, yy, heading, speed, yaw_rate, acc, yaw_acc, c, s, pax, pay
+
+
+@njit(cache=True)
+def prepare(t, y, table, io):
+    """Platform, target, IK, clamp and law at (t, y); Pinocchio's inputs.
+
+    Fills, in ``io``: ``qp`` (Pinocchio's configuration), ``v``, ``a``
+    (platform acceleration and the commanded arm acceleration) for the
+    controller's RNEA; the plant's inputs (:func:`prepare_plant`); and the
+    work slots. Returns False if the target is on the pan axis (the caller
+    raises the IK's own error at ``work[W_TIME]``).
+    """
+    qp, v, a, work, target = io[0], io[1], io[2], io[9], io[10]
+    pan, tilt, pan_rate, tilt_rate = y[0], y[1], y[2], y[3]
+    x, yy, heading, speed, yaw_rate, _, yaw_acc, c, s, pax, pay = prepare_plant(
+        t, y, table, io
+    )
     target_state(t, table.target, target)
     work[W_TARGET], work[W_TARGET + 1], work[W_TARGET + 2] = (
         target[0],
@@ -72,10 +118,7 @@ def prepare(t, y, table, io):
         target[2],
     )
     # PointingIK.reference: the target relative to the pivot.
-    c, s = math.cos(heading), math.sin(heading)
-    centripetal = speed * yaw_rate
     px, py = speed * c, speed * s
-    pax, pay = acc * c - centripetal * s, acc * s + centripetal * c
     dx, dy, dz = target[0] - x, target[1] - yy, target[2] - table.pivot_height
     vx, vy = target[3] - px, target[4] - py
     ax, ay = target[6] - pax, target[7] - pay
@@ -131,21 +174,6 @@ def prepare(t, y, table, io):
     a[0], a[1], a[2] = pax, pay, yaw_acc
     a[3] = pan_acc_des - kv_pan * (pan_rate - pan_rate_des) - kp_pan * pan_error
     a[4] = tilt_acc_des - kv_tilt * (tilt_rate - tilt_rate_des) - kp_tilt * tilt_error
-    # The plant's platform: the yaw disturbance A / w^2 (1 - cos w t).
-    amplitude, omega = table.disturbance[0], table.disturbance[1]
-    offset = rate = turn_acc = 0.0
-    if amplitude != 0.0:
-        cw, sw = math.cos(omega * t), math.sin(omega * t)
-        offset = amplitude / (omega * omega) * (1.0 - cw)
-        rate = amplitude / omega * sw
-        turn_acc = amplitude * cw
-        qpp[2], qpp[3] = math.cos(heading + offset), math.sin(heading + offset)
-    else:
-        qpp[2], qpp[3] = c, s
-    work[W_PLANT_HEADING], work[W_HEADING_OFFSET] = heading + offset, offset
-    qpp[0], qpp[1], qpp[4], qpp[5], qpp[6] = x, yy, qp[4], qp[5], tilt
-    vp[0], vp[1], vp[2], vp[3], vp[4] = px, py, yaw_rate + rate, pan_rate, tilt_rate
-    a0[0], a0[1], a0[2], a0[3], a0[4] = pax, pay, yaw_acc + turn_acc, 0.0, 0.0
     return True
 
 
@@ -164,13 +192,15 @@ def arm_acceleration(tau, mass, bias, limits):
     """
     applied_pan = min(max(tau[3], -limits[0]), limits[0])
     applied_tilt = min(max(tau[4], -limits[1]), limits[1])
-    r_pan = applied_pan - bias[3]
-    r_tilt = applied_tilt - bias[4]
+    pan_acc, tilt_acc = solve_arm(applied_pan, applied_tilt, mass, bias)
+    return pan_acc, tilt_acc, applied_pan, applied_tilt
+
+
+@njit(cache=True)
+def solve_arm(tau_pan, tau_tilt, mass, bias):
+    """``(pan_acc, tilt_acc)`` from ``M_M q_M'' = u - b`` (D51) for u applied."""
+    r_pan = tau_pan - bias[3]
+    r_tilt = tau_tilt - bias[4]
     m11, m12, m22 = mass[3, 3], mass[3, 4], mass[4, 4]
     det = m11 * m22 - m12 * m12
-    return (
-        (m22 * r_pan - m12 * r_tilt) / det,
-        (m11 * r_tilt - m12 * r_pan) / det,
-        applied_pan,
-        applied_tilt,
-    )
+    return (m22 * r_pan - m12 * r_tilt) / det, (m11 * r_tilt - m12 * r_pan) / det

@@ -13,9 +13,9 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ...control import GainSchedule
+from ...control import DiscreteController, GainSchedule, controller_for_law
 from ...dynamics import PinocchioArmDynamics
-from ...errors import ScenarioError
+from ...errors import PointingSingularityError, ScenarioError
 from ...motion import (
     ConstantVelocityTarget,
     FixedTarget,
@@ -27,10 +27,12 @@ from ...motion import (
     WaypointTarget,
     WheelDrive,
 )
-from ..closed_loop import LoopSample
+from ..closed_loop import HeldCommand, LoopSample, saturate
+from ..conditions import Sensors
 from ..demands import peak_demands
-from ..run import JointPair, Sampled
-from .driver import FastLoop, SampleColumns
+from ..piecewise import unstable_loop
+from ..run import JointPair, PanAxisCrossingError, Sampled, uniform_times
+from .driver import DivergedError, FastLoop, SampleColumns
 from .tables import loop_table
 
 if TYPE_CHECKING:
@@ -60,15 +62,20 @@ def require_covered(simulation: PointingSimulation, schedule: GainSchedule) -> N
     sc = simulation.scenario
     dynamics = simulation.controller_dynamics
     missing = _motion_covered(simulation.platform, simulation.target)
+    continuous = sc.controller.rate == 0.0
     checks = (
-        (sc.controller.law == "computed_torque", "computed torque"),
-        (sc.controller.rate == 0.0, "continuous control (controller.rate = 0)"),
-        (not schedule.time_varying, "constant gains"),
+        (simulation.robot.closed_form_pointing, "the paper's pan/tilt robot"),
+        # With controller ticks the controller runs in Python at each tick
+        # (any law, model, gains, sensors); continuously it is compiled.
         (
-            isinstance(dynamics, PinocchioArmDynamics),
+            not continuous or sc.controller.law == "computed_torque",
+            "computed torque (or a controller.rate)",
+        ),
+        (not continuous or not schedule.time_varying, "constant gains"),
+        (
+            not continuous or isinstance(dynamics, PinocchioArmDynamics),
             "a Pinocchio model in the controller (arm.controller_model)",
         ),
-        (simulation.robot.closed_form_pointing, "the paper's pan/tilt robot"),
     )
     for ok, need in checks:
         if not ok:
@@ -78,8 +85,8 @@ def require_covered(simulation: PointingSimulation, schedule: GainSchedule) -> N
         raise ScenarioError(
             "simulation.method",
             sc.simulation.method,
-            "'RK45', 'Radau' or 'LSODA' here: 'RK45-fast' covers continuous "
-            "computed torque on the paper's robot",
+            "'RK45', 'Radau' or 'LSODA' here: 'RK45-fast' covers the paper's "
+            "robot with computed torque, or any law at a controller rate",
             f"this scenario needs more than it has: it takes {missing}",
         )
 
@@ -96,6 +103,7 @@ def run_fast(
 
     Raises:
         PanAxisCrossingError: If the target comes onto the pan axis.
+        UnstableLoopError: If the discrete loop diverges.
     """
     sc = simulation.scenario
     robot = simulation.robot
@@ -112,15 +120,42 @@ def run_fast(
         ),
     )
     dynamics = simulation.controller_dynamics
-    assert isinstance(dynamics, PinocchioArmDynamics)
-    loop = FastLoop(dynamics.model, simulation.plant.model)
-    y0 = np.array([*sc.arm.initial_position, *sc.arm.initial_velocity], dtype=float)
-    start = time.perf_counter()
-    solution = loop.integrate(
-        table, sc.simulation.duration, y0, sc.simulation.rtol, sc.simulation.atol
+    plant_model = simulation.plant.model
+    loop = FastLoop(
+        dynamics.model if isinstance(dynamics, PinocchioArmDynamics) else plant_model,
+        plant_model,
     )
-    wall_time = time.perf_counter() - start
-    rows = loop.sample(table, solution, np.append(times, sc.gains.horizon))
+    y0 = np.array([*sc.arm.initial_position, *sc.arm.initial_velocity], dtype=float)
+    sample_times = np.append(times, sc.gains.horizon)
+    start = time.perf_counter()
+    if sc.controller.rate > 0.0:
+        ticks = uniform_times(sc.simulation.duration, sc.controller.rate)
+        tick = _Ticks(simulation, schedule)
+        try:
+            solution = loop.integrate(
+                table,
+                sc.simulation.duration,
+                y0,
+                sc.simulation.rtol,
+                sc.simulation.atol,
+                ticks,
+                tick,
+            )
+        except PointingSingularityError as exc:
+            raise PanAxisCrossingError(tick.last_time) from exc
+        except DivergedError as exc:
+            raise unstable_loop(
+                sc.controller.rate, exc.time, tick.controller.latency_ticks
+            ) from None
+        wall_time = time.perf_counter() - start
+        held = tick.held_at(ticks, sample_times)
+    else:
+        solution = loop.integrate(
+            table, sc.simulation.duration, y0, sc.simulation.rtol, sc.simulation.atol
+        )
+        wall_time = time.perf_counter() - start
+        held = None
+    rows = loop.sample(table, solution, sample_times, held)
     fields = (*LoopSample._fields, *SampleColumns)
     columns = {field: rows[:-1, k] for k, field in enumerate(fields)}
     columns["t"] = times
@@ -143,3 +178,46 @@ def run_fast(
         int(np.count_nonzero(columns["reached"] == 0.0)),
         demands,
     )
+
+
+class _Ticks:
+    """The discrete controller at each tick, as ``run_discrete`` runs it.
+
+    Sensors, pointing IK, control law and latency in Python, from the
+    reference path's own classes; the torque is held and saturated.
+    """
+
+    def __init__(self, simulation: PointingSimulation, schedule: GainSchedule) -> None:
+        sc = simulation.scenario
+        law = controller_for_law(
+            sc.controller.law, simulation.controller_dynamics, schedule
+        )
+        latency = math.ceil(sc.controller.latency * sc.controller.rate - 1e-9)
+        self.controller = DiscreteController(
+            simulation.pointing, law, simulation.limits, latency
+        )
+        self.controller.reset()
+        self.sensors = Sensors(sc.sensors)
+        self.platform = simulation.platform
+        self.torque_limits = simulation.torque_limits
+        self.held: list[HeldCommand] = []
+        self.last_time = 0.0
+
+    def __call__(self, t: float, state: np.ndarray) -> tuple[float, float]:
+        self.last_time = t
+        measured = self.sensors.measure(*state.tolist())
+        seen = self.sensors.platform(self.platform.state(t))
+        command = self.controller.step(t, measured, seen)
+        self.held.append(
+            HeldCommand(command.tau_pan, command.tau_tilt, measured.pan, measured.tilt)
+        )
+        torque = command.tau_pan, command.tau_tilt
+        if self.torque_limits is not None:
+            torque = saturate(*torque, self.torque_limits)
+        return torque
+
+    def held_at(self, ticks: np.ndarray, times: np.ndarray) -> np.ndarray:
+        """The held command and its measured angles at each time, (n, 4)."""
+        k = np.searchsorted(ticks, times, side="right") - 1
+        k = np.clip(k, 0, len(self.held) - 1)
+        return np.array(self.held, dtype=float)[k]
