@@ -100,7 +100,7 @@ class PointingSimulation:
             self._schedule(name)
 
     def _schedule(self, name: str) -> GainSchedule:
-        """The gains of set ``name``, once its RK45 cost is known affordable."""
+        """The gains of set ``name``, once known affordable (and covered)."""
         if name in self._schedules:
             return self._schedules[name]
         sc = self.scenario
@@ -116,6 +116,10 @@ class PointingSimulation:
                 f"the {name} gains put the fastest pole at {pole:.3g} 1/s, so "
                 f"RK45 would need about {evaluations:.2g} right-hand sides",
             )
+        if sc.simulation.method == "RK45-fast":
+            from .fast.path import require_covered  # numba loads only for it
+
+            require_covered(self, schedule)
         self._schedules[name] = schedule
         return schedule
 
@@ -162,9 +166,8 @@ class PointingSimulation:
 
     def _run_fast(self, schedule: GainSchedule, times: np.ndarray) -> Sampled:
         """The compiled fast path (imported here: numba loads only for it)."""
-        from .fast.path import require_covered, run_fast
+        from .fast.path import run_fast
 
-        require_covered(self, schedule)
         return run_fast(self, schedule, times)
 
     def _assemble(

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+import hashlib
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -18,6 +19,7 @@ from typing import Any, Protocol
 from ..control import GAIN_SETS
 from ..dynamics import DYNAMICS_METHODS
 from ..motion import MAX_TIME, PlatformTrajectory, TargetTrajectory
+from ..motion.tables import MAX_TABLE_BYTES
 from .conditions_schema import (
     ActuatorsConfig,
     ControllerConfig,
@@ -209,20 +211,25 @@ class Scenario:
 
         Built once per platform section and wheel geometry (the position
         tables take milliseconds, smoothing a record seconds; a sweep asks
-        for the same one often); from a file, once per version of the file
-        (its size and modification time).
+        for the same one often); from a file, once per content of the file
+        (its SHA-256).
         """
-        stamp: tuple[int, int] | None = None
+        stamp: str | None = None
         if self.platform.kind == "csv":
             path = Path(self.platform.csv)
             path = path if path.is_absolute() else self.base_dir / path
-            try:
-                status = path.stat()
-            except OSError:  # the drive names the file and the problem
+            try:  # a regular file within the size limit: key it by content
+                size = path.stat().st_size if path.is_file() else MAX_TABLE_BYTES + 1
+                regular = size <= MAX_TABLE_BYTES
+                stamp = (
+                    hashlib.sha256(path.read_bytes()).hexdigest() if regular else None
+                )
+            except OSError:
+                stamp = None
+            if stamp is None:  # the drive names the file and the problem
                 return _trajectory.__wrapped__(
                     self.platform, wheels.wheel_radius, wheels.track, self.base_dir
                 )
-            stamp = (status.st_mtime_ns, status.st_size)
         return _trajectory(
             self.platform, wheels.wheel_radius, wheels.track, self.base_dir, stamp
         )
@@ -246,9 +253,9 @@ def _trajectory(
     wheel_radius: float,
     track: float,
     base: Path,
-    stamp: tuple[int, int] | None = None,
+    stamp: str | None = None,
 ) -> PlatformTrajectory:
-    """The trajectory (``stamp``: the route file's version, a cache key)."""
+    """The trajectory (``stamp``: the route file's hash, a cache key)."""
     drive = platform.drive(wheel_radius, track, base)
     return PlatformTrajectory(
         drive, getattr(drive, "start_pose", platform.initial_pose)

@@ -1,4 +1,4 @@
-"""A recorded route is smoothed once per version of its file, not per run."""
+"""A recorded route is smoothed once per content of its file, not per run."""
 
 from __future__ import annotations
 
@@ -17,7 +17,8 @@ def test_the_same_file_is_smoothed_once_and_a_changed_one_again(robot, tmp_path)
     scenario = mp.load_scenario({"platform": {"kind": "csv", "csv": str(route)}})
     first = scenario.platform_trajectory(robot)
     assert scenario.platform_trajectory(robot) is first
-    # Shift every x by 1 m: the same size, a new modification time.
+    # Shift every x by 1 m, and keep the file's modification time.
+    before_stat = route.stat()
     lines = route.read_text().splitlines()
     header, rows = lines[0], [line.split(",") for line in lines[1:]]
     names = header.split(",")
@@ -25,8 +26,8 @@ def test_the_same_file_is_smoothed_once_and_a_changed_one_again(robot, tmp_path)
     for row in rows:
         row[k] = f"{float(row[k]) + 1.0:.9f}"
     route.write_text("\n".join([header, *(",".join(r) for r in rows)]) + "\n")
-    stat = route.stat()
-    os.utime(route, ns=(stat.st_atime_ns, stat.st_mtime_ns + 10**9))
+    os.utime(route, ns=(before_stat.st_atime_ns, before_stat.st_mtime_ns))
+    assert route.stat().st_mtime_ns == before_stat.st_mtime_ns
     second = scenario.platform_trajectory(robot)
     assert second is not first
     before, after = first.state(3.0), second.state(3.0)

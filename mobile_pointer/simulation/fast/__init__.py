@@ -1,14 +1,18 @@
-"""The fast path (``simulation.method = "RK45-fast"``): the ideal loop compiled.
+"""The fast path (``simulation.method = "RK45-fast"``): the loop compiled.
 
 :mod:`.tables` packs a run's motion, target and gains into arrays,
 :mod:`.kernels` evaluates the loop from them (numba), :mod:`.dp5` runs
 scipy's Dormand-Prince 5(4) around it, and :mod:`.driver` makes the three
-Pinocchio calls per evaluation in between.
+Pinocchio calls per evaluation in between; :mod:`.cache` keeps the compiled
+code per version of the sources.
 """
 
-from .driver import FastLoop, FastSolution, SampleColumns
-from .path import require_covered, run_fast
-from .tables import LoopTable, loop_table
+from .cache import compiled_here
+
+with compiled_here():
+    from .driver import FastLoop, FastSolution, SampleColumns
+    from .path import require_covered, run_fast
+    from .tables import LoopTable, loop_table
 
 __all__ = [
     "FastLoop",

@@ -1,9 +1,9 @@
-"""Dormand-Prince 5(4) as scipy's RK45 runs it, compiled, around the fused loop.
+"""Dormand-Prince 5(4) as scipy's RK45 runs it, compiled, around the loop.
 
-scipy's tableau (``RK45.A``, ``B``, ``C``, ``E``, ``P``), error norm (RMS
-of the error over ``atol + rtol max(|y|, |y_new|)``), step control (safety
-0.9, factors 0.2 to 10, exponent -1/5, no growth after a rejection),
-initial step (``select_initial_step``) and dense output, written as a numba
+scipy's tableau (``RK45.A``, ``B``, ``C``, ``E``, ``P``, read from scipy),
+error norm (RMS of the error over ``atol + rtol max(|y|, |y_new|)``), step
+control (safety 0.9, factors 0.2 to 10, exponent -1/5, no growth after a
+rejection), initial step (``select_initial_step``) and dense output, written as a numba
 generator: it stops (yields 0) wherever the right-hand side needs
 Pinocchio, whose calls the Python driver makes on the same arrays, so a step
 pays no Python bookkeeping. Accepted steps are kept as
@@ -17,6 +17,7 @@ import math
 
 import numpy as np
 from numba import njit
+from scipy.integrate import RK45
 
 from ..piecewise import DIVERGED_RATE
 from .kernels import (
@@ -37,52 +38,15 @@ STEP_COLUMNS = 22
 # axis, 2 step too small).
 S_COUNT, S_EVALUATIONS, S_ERROR = 0, 1, 2
 
-_C = np.array([0.0, 1 / 5, 3 / 10, 4 / 5, 8 / 9, 1.0, 1.0])
-_A = np.array(
-    [
-        [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
-        [1 / 5, 0.0, 0.0, 0.0, 0.0, 0.0],
-        [3 / 40, 9 / 40, 0.0, 0.0, 0.0, 0.0],
-        [44 / 45, -56 / 15, 32 / 9, 0.0, 0.0, 0.0],
-        [19372 / 6561, -25360 / 2187, 64448 / 6561, -212 / 729, 0.0, 0.0],
-        [9017 / 3168, -355 / 33, 46732 / 5247, 49 / 176, -5103 / 18656, 0.0],
-        [35 / 384, 0.0, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84],  # B
-    ]
-)
-_E = np.array(
-    [-71 / 57600, 0.0, 71 / 16695, -71 / 1920, 17253 / 339200, -22 / 525, 1 / 40]
-)
-_P = np.array(
-    [
-        [
-            1,
-            -8048581381 / 2820520608,
-            8663915743 / 2820520608,
-            -12715105075 / 11282082432,
-        ],
-        [0, 0, 0, 0],
-        [
-            0,
-            131558114200 / 32700410799,
-            -68118460800 / 10900136933,
-            87487479700 / 32700410799,
-        ],
-        [
-            0,
-            -1754552775 / 470086768,
-            14199869525 / 1410260304,
-            -10690763975 / 1880347072,
-        ],
-        [
-            0,
-            127303824393 / 49829197408,
-            -318862633887 / 49829197408,
-            701980252875 / 199316789632,
-        ],
-        [0, -282668133 / 205662961, 2019193451 / 616988883, -1453857185 / 822651844],
-        [0, 40617522 / 29380423, -110615467 / 29380423, 69997945 / 29380423],
-    ]
-)
+# scipy's own tableau: the stages' nodes and weights, with the 5th-order
+# weights B as a seventh row (the stage at t + h, y_new), the error weights
+# E and the dense output's P.
+_C = np.append(RK45.C, 1.0)
+_A = np.zeros((7, 6))
+_A[:6, :5] = RK45.A
+_A[6] = RK45.B
+_E = np.array(RK45.E, dtype=float)
+_P = np.array(RK45.P, dtype=float)
 
 
 @njit(cache=True)

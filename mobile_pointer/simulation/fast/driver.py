@@ -24,7 +24,7 @@ from .tables import LoopTable
 __all__ = ["DivergedError", "FastLoop", "FastSolution", "SampleColumns"]
 
 _CHUNK = 1024  # accepted steps kept per chunk
-#: Extra columns of :func:`sample_fast` after ``LoopSample``'s 21.
+#: Columns of :meth:`FastLoop.sample`'s rows after ``LoopSample``'s 21.
 SampleColumns = (
     "pan",
     "tilt",
@@ -76,6 +76,12 @@ class FastLoop:
     def __init__(self, model: pin.Model, plant_model: pin.Model | None = None) -> None:
         self.model = model
         self.plant_model = model if plant_model is None else plant_model
+        for m in (model, self.plant_model):
+            if (m.nq, m.nv) != (7, 5):
+                raise ValueError(
+                    f"the fast path takes the paper's layout (nq 7, nv 5), "
+                    f"not nq {m.nq}, nv {m.nv}"
+                )
         self.controller = model.createData()
         self.plant = self.plant_model.createData()
         nq, nv = model.nq, model.nv
@@ -98,6 +104,24 @@ class FastLoop:
             ),
             np.zeros(3, dtype=np.int64),
         )
+        self._check_views()
+
+    def _check_views(self) -> None:
+        """The compiled code reads Pinocchio's results through these views."""
+        io = self._space.io
+        tau, mass, bias = io[6], io[7], io[8]
+        q = pin.neutral(self.model)
+        ones = np.ones(self.model.nv)
+        expected = pin.rnea(self.model, self.controller, q, ones, ones)
+        expected_mass = pin.crba(self.plant_model, self.plant, q)
+        expected_bias = pin.rnea(self.plant_model, self.plant, q, ones, ones)
+        for view, value in (
+            (tau, expected),
+            (mass, expected_mass),
+            (bias, expected_bias),
+        ):
+            if not np.array_equal(view, value):  # pragma: no cover - a binding change
+                raise RuntimeError("Pinocchio's data.tau / data.M are no views here")
 
     def integrate(
         self,

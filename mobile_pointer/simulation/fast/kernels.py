@@ -46,8 +46,12 @@ W_HELD = 26  # 2 slots: the applied (held, saturated) pan and tilt torques
 
 @njit(cache=True)
 def wrap(angle: float) -> float:
-    """``wrap_angle``: to (-pi, pi]."""
-    wrapped = angle - _TAU * np.rint(angle / _TAU)
+    """``wrap_angle``: to (-pi, pi], exactly (fmod and one exact step)."""
+    wrapped = np.fmod(angle, _TAU)
+    if wrapped > math.pi:
+        wrapped -= _TAU
+    elif wrapped < -math.pi:
+        wrapped += _TAU
     return math.pi if wrapped == -math.pi else wrapped
 
 

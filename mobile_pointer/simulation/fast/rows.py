@@ -13,7 +13,22 @@ import numpy as np
 from numba import njit
 
 from .dp5 import S_ERROR
-from .kernels import W_HEADING_OFFSET, W_PLANT_HEADING, prepare, solve_arm, wrap
+from .kernels import (
+    W_ACC,
+    W_HEADING_OFFSET,
+    W_PAN_ERROR,
+    W_PLANT_HEADING,
+    W_REACHED,
+    W_REFERENCE,
+    W_TARGET,
+    W_TILT_ERROR,
+    W_X,
+    W_YAW_ACC,
+    W_YAW_RATE,
+    prepare,
+    solve_arm,
+    wrap,
+)
 
 __all__ = ["dense", "sample"]
 
@@ -77,16 +92,16 @@ def sample(times, steps, table, io, rows, status, held):
         applied_pan = min(max(command_pan, -limits[0]), limits[0])
         applied_tilt = min(max(command_tilt, -limits[1]), limits[1])
         pan_acc, tilt_acc = solve_arm(applied_pan, applied_tilt, mass, bias)
-        row[0:5] = work[0:5]  # x, y, heading, speed, yaw rate
+        row[0:5] = work[W_X : W_YAW_RATE + 1]  # x, y, heading, speed, yaw rate
         row[2] = work[W_PLANT_HEADING]  # the plant's heading (disturbed)
-        row[5:11] = work[7:13]  # the reference
+        row[5:11] = work[W_REFERENCE : W_REFERENCE + 6]
         row[11], row[12] = command_pan, command_tilt
-        row[13], row[14] = work[13], work[14]  # the errors
+        row[13], row[14] = work[W_PAN_ERROR], work[W_TILT_ERROR]
         if work[W_HEADING_OFFSET] != 0.0:  # against the plant's heading
-            row[13] = wrap(work[13] + work[W_HEADING_OFFSET])
+            row[13] = wrap(work[W_PAN_ERROR] + work[W_HEADING_OFFSET])
         row[15], row[16] = pan_acc, tilt_acc
         row[19], row[20] = applied_pan, applied_tilt
         row[21:25] = y
-        row[25:28] = work[15:18]
-        row[28] = work[18]
-        row[29], row[30] = work[5], work[6]
+        row[25:28] = work[W_TARGET : W_TARGET + 3]
+        row[28] = work[W_REACHED]
+        row[29], row[30] = work[W_ACC], work[W_YAW_ACC]

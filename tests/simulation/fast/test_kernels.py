@@ -188,3 +188,16 @@ def test_one_rnea_is_the_computed_torque_and_the_plant_inverts_it(robot):
         assert (pan_tau, tilt_tau) == tuple(np.sign(tau[3:]) * limits)
         expected = np.linalg.solve(mass[3:, 3:], [pan_tau, tilt_tau] - bias[3:])
         np.testing.assert_allclose((pan_acc, tilt_acc), expected, rtol=1e-10)
+
+
+def test_wrap_is_wrap_angle_bit_for_bit():
+    rng = np.random.default_rng(5)
+    angles = np.concatenate(
+        [
+            rng.uniform(-10.0, 10.0, 2000),
+            rng.uniform(-1e6, 1e6, 2000),
+            [np.pi, -np.pi, 3 * np.pi, -3 * np.pi, 2 * np.pi, 0.0, -0.0],
+        ]
+    )
+    for angle in angles:
+        assert kernels.wrap(float(angle)) == mp.wrap_angle(float(angle)), angle

@@ -1,0 +1,71 @@
+"""Where numba keeps the fast path's compiled code: a folder per version.
+
+numba checks a cached function against its own file only, not against the
+compiled functions and constants it takes from other files, so an edit to
+:mod:`.motion` would leave :mod:`.dp5`'s cached code stale. The cache folder
+is therefore named by a hash of every source the compiled code reads
+(``SOURCES``) and of numba's version: any change compiles afresh (15-20 s,
+once). The folder is the package's ``__pycache__`` if writable, else
+``$NUMBA_CACHE_DIR``, ``~/.cache/mobile-pointer`` or the temporary folder.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import hashlib
+import os
+import tempfile
+from collections.abc import Iterator
+from pathlib import Path
+
+import numba
+from numba.core import config as numba_config
+
+__all__ = ["SOURCES", "cache_folder", "compiled_here"]
+
+_HERE = Path(__file__).resolve().parent
+#: The files whose code or constants the compiled functions use.
+SOURCES = (
+    *sorted(_HERE.glob("*.py")),
+    _HERE.parent / "piecewise.py",  # DIVERGED_RATE
+    _HERE.parents[1] / "pointing" / "ik.py",  # MIN_HORIZONTAL_DISTANCE
+)
+
+
+def cache_folder() -> Path:
+    """The first writable folder for this version of the sources."""
+    digest = hashlib.sha256(numba.__version__.encode())
+    for path in SOURCES:
+        digest.update(path.name.encode())
+        digest.update(path.read_bytes())
+    name = f"numba-{digest.hexdigest()[:16]}"
+    user = os.environ.get("NUMBA_CACHE_DIR")
+    bases = [
+        _HERE / "__pycache__",
+        *([Path(user)] if user else []),
+        Path.home() / ".cache" / "mobile-pointer",
+        Path(tempfile.gettempdir()) / f"mobile-pointer-{os.getuid()}",
+    ]
+    for base in bases:
+        folder = base / name
+        with contextlib.suppress(OSError):
+            folder.mkdir(parents=True, exist_ok=True)
+            if os.access(folder, os.W_OK):
+                return folder
+    return Path(tempfile.mkdtemp(prefix="mobile-pointer-numba-"))
+
+
+@contextlib.contextmanager
+def compiled_here() -> Iterator[Path]:
+    """Numba's cache folder set while the compiled modules are imported.
+
+    numba picks a function's cache folder when it is decorated; the setting
+    is restored afterwards, so other numba code in the process is not moved.
+    """
+    folder = cache_folder()
+    previous = numba_config.CACHE_DIR  # type: ignore[attr-defined]
+    numba_config.CACHE_DIR = str(folder)  # type: ignore[attr-defined]
+    try:
+        yield folder
+    finally:
+        numba_config.CACHE_DIR = previous  # type: ignore[attr-defined]
