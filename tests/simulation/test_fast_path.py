@@ -111,7 +111,7 @@ def test_steps_kept_in_small_chunks_give_the_same_run(robot, monkeypatch):
 def test_a_gain_set_it_does_not_cover_is_refused_before_any_runs(robot):
     scenario = mp.load_scenario({"simulation": {"method": "RK45-fast", "gains": "all"}})
     simulation = PointingSimulation(robot, scenario)
-    with pytest.raises(mp.ScenarioError, match="constant gains"):
+    with pytest.raises(mp.ScenarioError, match="finite-horizon gains"):
         simulation.require_affordable(scenario.gain_sets())
 
 
@@ -195,7 +195,7 @@ def test_a_real_head_is_refused(robot):
     with pytest.raises(mp.ScenarioError) as info:
         mp.simulate(mp.load_robot("tiago"), scenario)
     assert info.value.name == "simulation.method"
-    assert "the paper's pan/tilt robot" in str(info.value)
+    assert "a real head" in str(info.value)
 
 
 def test_a_waypoint_route_is_the_reference_run(robot):
@@ -291,8 +291,8 @@ def test_on_the_same_steps_the_trajectories_agree_to_1e_9_rad(robot):
             {"controller": {"law": "pd_gravity"}},
             "computed torque (or a controller.rate)",
         ),
-        ({"simulation": {"gains": "riccati_finite"}}, "constant gains"),
-        ({"arm": {"controller_model": "analytic"}}, "Pinocchio model"),
+        ({"simulation": {"gains": "riccati_finite"}}, "finite-horizon gains"),
+        ({"arm": {"controller_model": "analytic"}}, "controller_model = 'analytic'"),
     ],
 )
 def test_the_fast_path_refuses_what_it_does_not_cover(robot, changes, named):

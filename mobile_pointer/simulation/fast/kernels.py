@@ -30,8 +30,7 @@ __all__ = [
     "solve_arm",
 ]
 
-_TAU = 2.0 * math.pi
-#: Slots of the work array :func:`prepare` fills (see ``_W_*``).
+#: Slots of the work array :func:`prepare` fills (the ``W_*`` indices).
 WORK_SIZE = 28
 # Work slots: platform state, reference, errors, target, reach flag.
 W_X, W_Y, W_HEADING, W_SPEED, W_YAW_RATE, W_ACC, W_YAW_ACC = range(7)
@@ -47,11 +46,11 @@ W_HELD = 26  # 2 slots: the applied (held, saturated) pan and tilt torques
 @njit(cache=True)
 def wrap(angle: float) -> float:
     """``wrap_angle``: to (-pi, pi], exactly (fmod and one exact step)."""
-    wrapped = np.fmod(angle, _TAU)
+    wrapped = np.fmod(angle, math.tau)
     if wrapped > math.pi:
-        wrapped -= _TAU
+        wrapped -= math.tau
     elif wrapped < -math.pi:
-        wrapped += _TAU
+        wrapped += math.tau
     return math.pi if wrapped == -math.pi else wrapped
 
 

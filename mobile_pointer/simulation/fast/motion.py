@@ -18,8 +18,6 @@ from .tables import FIXED, ORBIT, RECORDED, VELOCITY, WAYPOINTS
 
 __all__ = ["cubic", "platform_state", "target_state"]
 
-_TAU = 2.0 * math.pi
-
 
 @njit(cache=True)
 def cubic(breaks, coefficients, u, j):
@@ -115,7 +113,7 @@ def _waypoint_path(t, p):
     grid = p.grid_u
     k = min(max(np.searchsorted(grid, u, side="right") - 1, 0), grid.shape[0] - 1)
     angle = math.atan2(dy, dx)
-    angle += _TAU * np.rint((p.grid_angle[k] - angle) / _TAU)
+    angle += math.tau * np.rint((p.grid_angle[k] - angle) / math.tau)
     g2 = dx * dx + dy * dy
     g = math.sqrt(g2)
     cross = dx * ddy - dy * ddx

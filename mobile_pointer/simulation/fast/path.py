@@ -46,10 +46,10 @@ def _motion_covered(
 ) -> str | None:
     """None if the fast path covers this motion and target, else what it lacks."""
     if not isinstance(platform.drive, (WheelDrive, WaypointDrive, RecordedDrive)):
-        return "a wheel-speed, waypoint or recorded platform path"
+        return f"a {type(platform.drive).__name__} platform path"
     kinds = (FixedTarget, ConstantVelocityTarget, OrbitTarget, WaypointTarget)
     if not isinstance(target, kinds):
-        return "a fixed, constant-velocity, orbit or waypoint target"
+        return f"a {type(target).__name__} target"
     return None
 
 
@@ -61,33 +61,42 @@ def require_covered(simulation: PointingSimulation, schedule: GainSchedule) -> N
     """
     sc = simulation.scenario
     dynamics = simulation.controller_dynamics
-    missing = _motion_covered(simulation.platform, simulation.target)
     continuous = sc.controller.rate == 0.0
+    # With controller ticks the controller runs in Python at each tick (any
+    # law, model, gains, sensors); continuously it is compiled.
     checks = (
-        (simulation.robot.closed_form_pointing, "the paper's pan/tilt robot"),
-        # With controller ticks the controller runs in Python at each tick
-        # (any law, model, gains, sensors); continuously it is compiled.
+        (
+            simulation.robot.closed_form_pointing,
+            f"{simulation.robot.name}'s head, a real head whose IK is Newton's "
+            "method on Pinocchio's kinematics",
+        ),
         (
             not continuous or sc.controller.law == "computed_torque",
-            "computed torque (or a controller.rate)",
+            f"controller.law = {sc.controller.law!r} with no controller.rate",
         ),
-        (not continuous or not schedule.time_varying, "constant gains"),
+        (
+            not continuous or not schedule.time_varying,
+            "finite-horizon gains (riccati_finite) with no controller.rate",
+        ),
         (
             not continuous or isinstance(dynamics, PinocchioArmDynamics),
-            "a Pinocchio model in the controller (arm.controller_model)",
+            f"arm.controller_model = {sc.arm.controller_model!r} with no "
+            "controller.rate",
         ),
     )
-    for ok, need in checks:
+    missing = _motion_covered(simulation.platform, simulation.target)
+    for ok, what in checks:
         if not ok:
-            missing = need
+            missing = what
             break
     if missing is not None:
         raise ScenarioError(
             "simulation.method",
             sc.simulation.method,
             "'RK45', 'Radau' or 'LSODA' here: 'RK45-fast' covers the paper's "
-            "robot with computed torque, or any law at a controller rate",
-            f"this scenario needs more than it has: it takes {missing}",
+            "robot, with computed torque on a Pinocchio model and constant "
+            "gains, or with any law, model and gains at a controller rate",
+            f"it does not cover {missing}",
         )
 
 

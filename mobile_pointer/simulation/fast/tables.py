@@ -269,7 +269,7 @@ def loop_table(
     """All the compiled loop's constants for one run.
 
     Args:
-        platform: The platform's motion (a wheel drive).
+        platform: The platform's motion.
         target: The target's motion.
         pivot_height: [m].
         gains: Constant gains.
