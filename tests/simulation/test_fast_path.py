@@ -289,7 +289,7 @@ def test_on_the_same_steps_the_trajectories_agree_to_1e_9_rad(robot):
     [
         (
             {"controller": {"law": "pd_gravity"}},
-            "computed torque (or a controller.rate)",
+            "controller.law = 'pd_gravity'",
         ),
         ({"simulation": {"gains": "riccati_finite"}}, "finite-horizon gains"),
         ({"arm": {"controller_model": "analytic"}}, "controller_model = 'analytic'"),
