@@ -156,9 +156,13 @@ def measure(robot: mp.Robot) -> dict:
     """Everything above, as a dict (JSON-ready)."""
     bare = bare_calls(robot)
     paper = {
-        method: per_run(robot, _scenario(method), "optimal", 7)
+        method: per_run(robot, _scenario(method), "optimal", 15)
         for method in ("RK45", "RK45-fast")
     }
+    # The machine's load drifts: the bare calls again, right after, and the
+    # ratio taken against the quicker of the two.
+    after = bare_calls(robot)
+    bare = {key: min(bare[key], after[key]) for key in bare}
     riccati = {
         method: per_run(robot, _scenario(method, "riccati"), "riccati", 5)
         for method in ("RK45", "RK45-fast")

@@ -49,7 +49,7 @@ _E = np.array(RK45.E, dtype=float)
 _P = np.array(RK45.P, dtype=float)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _rms_scaled(values, scale):
     total = 0.0
     for j in range(4):
@@ -58,7 +58,7 @@ def _rms_scaled(values, scale):
     return math.sqrt(total / 4.0)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _begin(t, y, table, io, held):
     """Pinocchio's inputs at (t, y): the whole loop, or the plant alone."""
     if held:
@@ -67,7 +67,7 @@ def _begin(t, y, table, io, held):
     return prepare(t, y, table, io)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _derivative(y, io, limits, held, out):
     """``d/dt (pan, tilt, pan_rate, tilt_rate)`` once Pinocchio has run."""
     tau, mass, bias, work = io[6], io[7], io[8], io[9]

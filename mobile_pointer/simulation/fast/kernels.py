@@ -43,7 +43,7 @@ W_TICK_STATE = 22  # 4 slots: the state at a controller tick
 W_HELD = 26  # 2 slots: the applied (held, saturated) pan and tilt torques
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def wrap(angle: float) -> float:
     """``wrap_angle``: to (-pi, pi], exactly (fmod and one exact step)."""
     wrapped = np.fmod(angle, math.tau)
@@ -54,7 +54,7 @@ def wrap(angle: float) -> float:
     return math.pi if wrapped == -math.pi else wrapped
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def prepare_plant(t, y, table, io):
     """The platform at t and the plant's Pinocchio inputs for the state y.
 
@@ -67,7 +67,8 @@ def prepare_plant(t, y, table, io):
         heading, world acceleration x, y)``.
     """
     qpp, vp, a0, work = io[3], io[4], io[5], io[9]
-    x, yy, heading, speed, yaw_rate, acc, yaw_acc = platform_state(t, table.platform)
+    disturbance, platform = table.disturbance, table.platform
+    x, yy, heading, speed, yaw_rate, acc, yaw_acc = platform_state(t, platform)
     work[W_TIME] = t
     work[W_X], work[W_Y], work[W_HEADING] = x, yy, heading
     work[W_SPEED], work[W_YAW_RATE], work[W_ACC], work[W_YAW_ACC] = (
@@ -80,7 +81,7 @@ def prepare_plant(t, y, table, io):
     centripetal = speed * yaw_rate
     pax, pay = acc * c - centripetal * s, acc * s + centripetal * c
     # The plant's platform: the yaw disturbance A / w^2 (1 - cos w t).
-    amplitude, omega = table.disturbance[0], table.disturbance[1]
+    amplitude, omega = disturbance[0], disturbance[1]
     offset = rate = turn_acc = 0.0
     if amplitude != 0.0:
         cw, sw = math.cos(omega * t), math.sin(omega * t)
@@ -99,7 +100,7 @@ def prepare_plant(t, y, table, io):
     return x, yy, heading, speed, yaw_rate, acc, yaw_acc, c, s, pax, pay
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def prepare(t, y, table, io):
     """Platform, target, IK, clamp and law at (t, y); Pinocchio's inputs.
 
@@ -110,11 +111,13 @@ def prepare(t, y, table, io):
     raises the IK's own error at ``work[W_TIME]``).
     """
     qp, v, a, work, target = io[0], io[1], io[2], io[9], io[10]
+    lim, gains, pivot_height = table.limits, table.gains, table.pivot_height
+    target_table = table.target
     pan, tilt, pan_rate, tilt_rate = y[0], y[1], y[2], y[3]
     x, yy, heading, speed, yaw_rate, _, yaw_acc, c, s, pax, pay = prepare_plant(
         t, y, table, io
     )
-    target_state(t, table.target, target)
+    target_state(t, target_table, target)
     work[W_TARGET], work[W_TARGET + 1], work[W_TARGET + 2] = (
         target[0],
         target[1],
@@ -122,7 +125,7 @@ def prepare(t, y, table, io):
     )
     # PointingIK.reference: the target relative to the pivot.
     px, py = speed * c, speed * s
-    dx, dy, dz = target[0] - x, target[1] - yy, target[2] - table.pivot_height
+    dx, dy, dz = target[0] - x, target[1] - yy, target[2] - pivot_height
     vx, vy = target[3] - px, target[4] - py
     ax, ay = target[6] - pax, target[7] - pay
     tvz, taz = target[5], target[8]
@@ -148,7 +151,6 @@ def prepare(t, y, table, io):
     tilt_des = math.atan2(dz, rho)
     pan_rate_des, pan_acc_des = phi_rate - yaw_rate, phi_acc - yaw_acc
     # clamp_reference: outside the range, hold the nearer limit.
-    lim = table.limits
     pan_in = lim[0] <= pan_des <= lim[1]
     tilt_in = lim[2] <= tilt_des <= lim[3]
     work[W_REACHED] = 1.0 if pan_in and tilt_in else 0.0
@@ -163,10 +165,10 @@ def prepare(t, y, table, io):
     work[r + 3], work[r + 4], work[r + 5] = tilt_rate_des, pan_acc_des, tilt_acc_des
     # Eq. 20: the commanded accelerations.
     kp_pan, kv_pan, kp_tilt, kv_tilt = (
-        table.gains[0],
-        table.gains[1],
-        table.gains[2],
-        table.gains[3],
+        gains[0],
+        gains[1],
+        gains[2],
+        gains[3],
     )
     pan_error = wrap(pan - pan_des)
     tilt_error = tilt - tilt_des
@@ -180,7 +182,7 @@ def prepare(t, y, table, io):
     return True
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def arm_acceleration(tau, mass, bias, limits):
     """The plant: solve ``M_M q_M'' = tau_M - h_M`` (Eq. 17) for pan, tilt.
 
@@ -199,7 +201,7 @@ def arm_acceleration(tau, mass, bias, limits):
     return pan_acc, tilt_acc, applied_pan, applied_tilt
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def solve_arm(tau_pan, tau_tilt, mass, bias):
     """``(pan_acc, tilt_acc)`` from ``M_M q_M'' = u - b`` (D51) for u applied."""
     r_pan = tau_pan - bias[3]

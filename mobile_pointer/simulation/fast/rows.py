@@ -33,7 +33,7 @@ from .kernels import (
 __all__ = ["dense", "sample"]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _dense_one(steps, t, out):
     """Scipy's OdeSolution at t: the step found as it finds it, then Q."""
     n = steps.shape[0]
