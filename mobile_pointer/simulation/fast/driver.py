@@ -16,7 +16,7 @@ import numpy as np
 import pinocchio as pin
 
 from ..run import PanAxisCrossingError
-from .dp5 import S_ERROR, S_EVALUATIONS, STEP_COLUMNS, integrate
+from .dp5 import S_COUNT, S_ERROR, S_EVALUATIONS, STEP_COLUMNS, integrate
 from .kernels import W_HELD, W_TICK_STATE, W_TIME, WORK_SIZE
 from .rows import dense, sample
 from .tables import LoopTable
@@ -179,7 +179,7 @@ class FastLoop:
             else:
                 kept.append(chunk.copy())
         self._raise_on(status, work)
-        kept.append(chunk[: status[0]].copy())
+        kept.append(chunk[: status[S_COUNT]].copy())
         return FastSolution(np.concatenate(kept), int(status[S_EVALUATIONS]))
 
     def sample(

@@ -210,23 +210,23 @@ def _position(t, p, heading, speed, yaw_rate):
     b3 = 1.0 - h0
     b4 = h * u3 * (-4.0 + 7.0 * u - 3.0 * u2)
     b5 = h * h * 0.5 * u3 * (1.0 - 2.0 * u + u2)
-    x = (
-        h0 * nx[k, 0]
-        + b1 * nx[k, 1]
-        + b2 * nx[k, 2]
-        + b3 * nx[k + 1, 0]
-        + b4 * nx[k + 1, 1]
-        + b5 * nx[k + 1, 2]
+    return (
+        _hermite(nx, k, h0, b1, b2, b3, b4, b5),
+        _hermite(ny, k, h0, b1, b2, b3, b4, b5),
     )
-    y = (
-        h0 * ny[k, 0]
-        + b1 * ny[k, 1]
-        + b2 * ny[k, 2]
-        + b3 * ny[k + 1, 0]
-        + b4 * ny[k + 1, 1]
-        + b5 * ny[k + 1, 2]
+
+
+@njit(cache=True, inline="always")
+def _hermite(nodes, k, b0, b1, b2, b3, b4, b5):
+    """The quintic Hermite sum of one coordinate on interval k."""
+    return (
+        b0 * nodes[k, 0]
+        + b1 * nodes[k, 1]
+        + b2 * nodes[k, 2]
+        + b3 * nodes[k + 1, 0]
+        + b4 * nodes[k + 1, 1]
+        + b5 * nodes[k + 1, 2]
     )
-    return x, y
 
 
 @njit(cache=True, inline="always")

@@ -18,7 +18,7 @@ from mobile_pointer.motion import (
     WaypointTarget,
 )
 from mobile_pointer.pointing import PointingIK
-from mobile_pointer.simulation.fast import kernels, motion
+from mobile_pointer.simulation.fast import FastLoop, kernels, motion
 from mobile_pointer.simulation.fast.tables import (
     loop_table,
     platform_table,
@@ -38,22 +38,8 @@ TARGETS = {
 
 
 def _io():
-    """The compiled loop's in-out arrays (as ``FastLoop`` makes them)."""
-    vectors = [np.zeros(n) for n in (7, 5, 5, 7, 5, 5, 5)]
-    qp, v, a, qpp, vp, a0, tau = vectors
-    return (
-        qp,
-        v,
-        a,
-        qpp,
-        vp,
-        a0,
-        tau,
-        np.zeros((5, 5)),
-        np.zeros(5),
-        np.zeros(kernels.WORK_SIZE),
-        np.zeros(9),
-    )
+    """The compiled loop's in-out arrays, as the driver lays them out."""
+    return FastLoop(mp.load_robot().model)._space.io
 
 
 def _times(rng, count=400, knots=(0.0, 2.0, 3.0, 4.0, 5.5, 6.5, 8.0, 9.0)):
