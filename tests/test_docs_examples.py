@@ -225,7 +225,7 @@ def test_readme_scenarios_name_every_section_and_kind():
 
 def test_readme_names_every_summary_key_csv_column_and_flag(robot):
     from mobile_pointer.cli_parser import build_parser
-    from mobile_pointer.simulation.run import CSV_COLUMNS
+    from mobile_pointer.simulation import CSV_COLUMNS
 
     scenario = mp.load_scenario({"simulation": {"duration": 1.5}})
     summary = mp.simulate(robot, scenario, gains="optimal").summary()

@@ -15,6 +15,7 @@ import numpy as np
 from ..dynamics import ArmDynamics
 from ..errors import InvalidInputError
 from ..pointing import PointingReference, wrap_angle
+from .formulas import commanded_acceleration
 from .optimal import GainWeights, PDGains, critically_damped_gains
 from .riccati import FiniteHorizonGains, riccati_gains
 
@@ -186,8 +187,10 @@ class ComputedTorqueController:
         kp_pan, kv_pan, kp_tilt, kv_tilt = gains
         pan_error = wrap_angle(q[3] - pan_des)
         tilt_error = q[4] - tilt_des
-        pan_cmd = pan_acc_des - kv_pan * (v[3] - pan_rate_des) - kp_pan * pan_error
-        tilt_cmd = (
-            tilt_acc_des - kv_tilt * (v[4] - tilt_rate_des) - kp_tilt * tilt_error
+        pan_cmd = commanded_acceleration(
+            pan_acc_des, v[3], pan_rate_des, pan_error, kp_pan, kv_pan
+        )
+        tilt_cmd = commanded_acceleration(
+            tilt_acc_des, v[4], tilt_rate_des, tilt_error, kp_tilt, kv_tilt
         )
         return pan_cmd, tilt_cmd, pan_error, tilt_error, v, platform_acceleration

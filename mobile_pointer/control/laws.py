@@ -22,6 +22,7 @@ import numpy as np
 from ..dynamics import ArmDynamics
 from ..pointing import PointingReference, wrap_angle
 from .controller import ComputedTorqueController, GainSchedule, GainValues
+from .formulas import clamp_joint, commanded_acceleration
 
 __all__ = [
     "CONTROL_LAWS",
@@ -68,13 +69,18 @@ class SimplifiedLawController(ComputedTorqueController):
         pan_error = wrap_angle(q[3] - reference.pan)
         tilt_error = q[4] - reference.tilt
         model_v = self._v
+        # No feedforward: fixed platform, the arm's rates against zero;
+        # pd_gravity (h_M at rest is g(q)), against the desired rates.
+        pan_rate_des = 0.0 if self._fixed else reference.pan_rate
+        tilt_rate_des = 0.0 if self._fixed else reference.tilt_rate
         if self._fixed:
             model_v[3], model_v[4] = v[3], v[4]
-            pan_cmd = -kv_pan * v[3] - kp_pan * pan_error
-            tilt_cmd = -kv_tilt * v[4] - kp_tilt * tilt_error
-        else:  # pd_gravity: h_M at rest is g(q)
-            pan_cmd = -kv_pan * (v[3] - reference.pan_rate) - kp_pan * pan_error
-            tilt_cmd = -kv_tilt * (v[4] - reference.tilt_rate) - kp_tilt * tilt_error
+        pan_cmd = commanded_acceleration(
+            0.0, v[3], pan_rate_des, pan_error, kp_pan, kv_pan
+        )
+        tilt_cmd = commanded_acceleration(
+            0.0, v[4], tilt_rate_des, tilt_error, kp_tilt, kv_tilt
+        )
         return pan_cmd, tilt_cmd, pan_error, tilt_error, model_v, self._a
 
 
@@ -125,11 +131,18 @@ def clamp_reference(
     """
     if limits.reaches(reference):
         return reference
-    pan, tilt = reference.pan, reference.tilt
-    if not limits.pan_lower <= pan <= limits.pan_upper:
-        held = limits.pan_lower if pan < limits.pan_lower else limits.pan_upper
-        reference = reference._replace(pan=held, pan_rate=0.0, pan_acc=0.0)
-    if not limits.tilt_lower <= tilt <= limits.tilt_upper:
-        held = limits.tilt_lower if tilt < limits.tilt_lower else limits.tilt_upper
-        reference = reference._replace(tilt=held, tilt_rate=0.0, tilt_acc=0.0)
-    return reference
+    pan, pan_rate, pan_acc = clamp_joint(
+        reference.pan,
+        reference.pan_rate,
+        reference.pan_acc,
+        limits.pan_lower,
+        limits.pan_upper,
+    )
+    tilt, tilt_rate, tilt_acc = clamp_joint(
+        reference.tilt,
+        reference.tilt_rate,
+        reference.tilt_acc,
+        limits.tilt_lower,
+        limits.tilt_upper,
+    )
+    return PointingReference(pan, tilt, pan_rate, tilt_rate, pan_acc, tilt_acc)

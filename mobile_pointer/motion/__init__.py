@@ -4,7 +4,9 @@ Someone else drives the platform; this layer says where it is, how fast it
 goes and how it accelerates, at any time (Section 3 of the paper).
 """
 
+from .demands import PlatformDemands, peak_demands
 from .drives import Drive, PathPoint, WheelDrive
+from .formulas import motion_in_world
 from .path_state import (
     NONHOLONOMIC_TOLERANCE,
     PathState,
@@ -12,7 +14,7 @@ from .path_state import (
     validate_state,
     world_state_from_path,
 )
-from .platform import PlatformState, PlatformTrajectory, motion_in_world
+from .platform import PlatformState, PlatformTrajectory
 from .recorded_route import MAX_SIDE_SLIP, RecordedDrive
 from .tables import read_table
 from .targets import (
@@ -42,6 +44,7 @@ __all__ = [
     "OrbitTarget",
     "PathPoint",
     "PathState",
+    "PlatformDemands",
     "PlatformState",
     "PlatformTrajectory",
     "RecordedDrive",
@@ -56,6 +59,7 @@ __all__ = [
     "default_wheel_speed_profile",
     "motion_in_world",
     "path_state_from_world",
+    "peak_demands",
     "read_table",
     "target_from_csv",
     "validate_state",

@@ -13,6 +13,7 @@ from collections.abc import Sequence
 from typing import Protocol
 
 from ..errors import require_positive
+from .formulas import wheel_path
 from .wheel_speeds import WheelSpeedProfile
 
 __all__ = ["Drive", "PathPoint", "WheelDrive"]
@@ -56,18 +57,9 @@ class WheelDrive:
         self.wheel_radius = require_positive("wheel_radius", wheel_radius, "a length")
         self.track = require_positive("track", track, "a length")
         self.knot_times = profile.times
+        self._half_radius = 0.5 * self.wheel_radius
+        self._ratio = self.wheel_radius / self.track
 
     def path(self, t: float) -> PathPoint:
         """Path coordinates from the wheels' angles, speeds and accelerations."""
-        # Unpacked in WheelState order: angles, speeds, accelerations (r, l).
-        ar, al, wr, wl, dwr, dwl = self.profile.evaluate(t)
-        half_r = 0.5 * self.wheel_radius
-        ratio = self.wheel_radius / self.track
-        return (
-            half_r * (ar + al),
-            ratio * (ar - al),
-            half_r * (wr + wl),
-            ratio * (wr - wl),
-            half_r * (dwr + dwl),
-            ratio * (dwr - dwl),
-        )
+        return wheel_path(self.profile.evaluate(t), self._half_radius, self._ratio)

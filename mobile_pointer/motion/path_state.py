@@ -15,7 +15,7 @@ from typing import NamedTuple
 import numpy as np
 
 from ..errors import InvalidInputError, NonholonomicConstraintError
-from .platform import motion_in_world
+from .formulas import motion_in_world
 
 __all__ = [
     "NONHOLONOMIC_TOLERANCE",

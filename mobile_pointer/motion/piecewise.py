@@ -14,6 +14,8 @@ from typing import Any
 import numpy as np
 from scipy.interpolate import PPoly
 
+from .formulas import cubic
+
 __all__ = ["PiecewiseCubic"]
 
 
@@ -71,9 +73,10 @@ class PiecewiseCubic:
         c3, c2, c1, c0 = self._segments[i]
         values, firsts, seconds = [], [], []
         for j in range(self.components):
-            values.append(((c3[j] * h + c2[j]) * h + c1[j]) * h + c0[j])
-            firsts.append((3.0 * c3[j] * h + 2.0 * c2[j]) * h + c1[j])
-            seconds.append(6.0 * c3[j] * h + 2.0 * c2[j])
+            value, first, second = cubic(c3[j], c2[j], c1[j], c0[j], h)
+            values.append(value)
+            firsts.append(first)
+            seconds.append(second)
         return values, firsts, seconds
 
     def third(self, u: float) -> list[float]:

@@ -17,35 +17,19 @@ import numpy as np
 
 from ..errors import InvalidInputError, require_finite
 from .drives import Drive
+from .formulas import (
+    arc_position,
+    hermite_sum,
+    motion_in_world,
+    quintic_hermite_basis,
+)
 
-__all__ = ["PlatformState", "PlatformTrajectory", "motion_in_world"]
+__all__ = ["PlatformState", "PlatformTrajectory"]
 
 _NODE_SPACING = 0.02  # [s] Hermite nodes for x(t), y(t); error ~ 1e-14 m
 _GAUSS_NODES, _GAUSS_WEIGHTS = (
     tuple(float(v) for v in array) for array in np.polynomial.legendre.leggauss(10)
 )
-
-
-def motion_in_world(
-    heading: float, speed: float, yaw_rate: float, acceleration: float
-) -> tuple[float, float, float, float]:
-    """World velocity and acceleration of a platform moving along its heading.
-
-    ``v = speed e_h``, ``a = acceleration e_h + speed yaw_rate e_l`` with
-    ``e_h = (cos h, sin h)`` and ``e_l = (-sin h, cos h)``: no side slip, so
-    the lateral acceleration is the centripetal one.
-
-    Returns:
-        ``(dx/dt, dy/dt, d2x/dt2, d2y/dt2)`` [m/s, m/s, m/s^2, m/s^2].
-    """
-    c, s = math.cos(heading), math.sin(heading)
-    centripetal = speed * yaw_rate
-    return (
-        speed * c,
-        speed * s,
-        acceleration * c - centripetal * s,
-        acceleration * s + centripetal * c,
-    )
 
 
 class PlatformState(NamedTuple):
@@ -183,37 +167,12 @@ class PlatformTrajectory:
     ) -> tuple[float, float]:
         nodes = self._node_times
         if t >= nodes[-1]:  # constant speeds: straight line or circular arc
-            tau = t - nodes[-1]
-            half_turn = 0.5 * yaw_rate * tau
-            chord = (
-                speed * tau * (math.sin(half_turn) / half_turn if half_turn else 1.0)
-            )
-            mid = heading - half_turn  # heading halfway along the arc
-            return (
-                self._node_x[-1][0] + chord * math.cos(mid),
-                self._node_y[-1][0] + chord * math.sin(mid),
-            )
+            x, y = self._node_x[-1][0], self._node_y[-1][0]
+            return arc_position(x, y, t - nodes[-1], heading, speed, yaw_rate)
         k = bisect.bisect_right(nodes, t) - 1
         h = nodes[k + 1] - nodes[k]
-        b0, b1, b2, b3, b4, b5 = _quintic_hermite_basis(h, (t - nodes[k]) / h)
-        (x0, vx0, ax0), (x1, vx1, ax1) = self._node_x[k], self._node_x[k + 1]
-        (y0, vy0, ay0), (y1, vy1, ay1) = self._node_y[k], self._node_y[k + 1]
+        basis = quintic_hermite_basis(h, (t - nodes[k]) / h)
         return (
-            b0 * x0 + b1 * vx0 + b2 * ax0 + b3 * x1 + b4 * vx1 + b5 * ax1,
-            b0 * y0 + b1 * vy0 + b2 * ay0 + b3 * y1 + b4 * vy1 + b5 * ay1,
+            hermite_sum(basis, self._node_x[k], self._node_x[k + 1]),
+            hermite_sum(basis, self._node_y[k], self._node_y[k + 1]),
         )
-
-
-def _quintic_hermite_basis(h: float, u: float) -> tuple[float, ...]:
-    """Weights of (f0, f0', f0'', f1, f1', f1'') on an interval of length h."""
-    u2 = u * u
-    u3 = u2 * u
-    h0 = 1.0 - u3 * (10.0 - 15.0 * u + 6.0 * u2)
-    return (
-        h0,
-        h * u * (1.0 - u2 * (6.0 - 8.0 * u + 3.0 * u2)),
-        h * h * 0.5 * u2 * (1.0 - u * (3.0 - 3.0 * u + u2)),
-        1.0 - h0,
-        h * u3 * (-4.0 + 7.0 * u - 3.0 * u2),
-        h * h * 0.5 * u3 * (1.0 - 2.0 * u + u2),
-    )

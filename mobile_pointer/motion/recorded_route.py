@@ -19,6 +19,7 @@ from scipy.interpolate import CubicHermiteSpline, make_smoothing_spline
 
 from ..errors import InvalidInputError, require_positive
 from .drives import PathPoint
+from .formulas import constant_rates, recorded_path
 from .piecewise import PiecewiseCubic
 from .tables import read_table
 
@@ -121,16 +122,9 @@ class RecordedDrive:
 
     def _point(self, t: float) -> PathPoint:
         (_, _, heading), (vx, vy, yaw_rate), (ax, ay, yaw_acc) = self._evaluate(t)
-        c, s = math.cos(heading), math.sin(heading)
-        lateral = -vx * s + vy * c
         (distance,), _, _ = self._distance.evaluate(t)
-        return (
-            distance,
-            heading - self._heading0,
-            vx * c + vy * s,
-            yaw_rate,
-            ax * c + ay * s + yaw_rate * lateral,  # d/dt of the forward speed
-            yaw_acc,
+        return recorded_path(
+            distance, heading, self._heading0, (vx, vy), (ax, ay), yaw_rate, yaw_acc
         )
 
     def path(self, t: float) -> PathPoint:
@@ -138,5 +132,4 @@ class RecordedDrive:
         if t <= self.end_time:
             return self._point(t)
         s, turned, speed, yaw_rate, _, _ = self._end
-        tau = t - self.end_time
-        return s + speed * tau, turned + yaw_rate * tau, speed, yaw_rate, 0.0, 0.0
+        return constant_rates(s, turned, speed, yaw_rate, t - self.end_time)

@@ -8,7 +8,6 @@ C^2 cubic spline through timed waypoints (which a CSV file also gives).
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 from pathlib import Path
 from typing import NamedTuple, Protocol
@@ -17,6 +16,7 @@ import numpy as np
 from scipy.interpolate import CubicSpline
 
 from ..errors import InvalidInputError, require_finite
+from .formulas import orbit_state, velocity_state
 from .piecewise import PiecewiseCubic
 from .tables import read_table
 
@@ -104,8 +104,7 @@ class ConstantVelocityTarget:
 
     def at(self, t: float) -> TargetState:
         """Position ``p0 + v t``, velocity v, zero acceleration."""
-        (x, y, z), (vx, vy, vz) = self.position, self.velocity
-        return _make((x + vx * t, y + vy * t, z + vz * t, vx, vy, vz, 0.0, 0.0, 0.0))
+        return _make(velocity_state(self.position, self.velocity, t))
 
 
 class OrbitTarget:
@@ -137,21 +136,14 @@ class OrbitTarget:
 
     def at(self, t: float) -> TargetState:
         """Position on the circle, its tangential velocity, centripetal acc."""
-        w = self.angular_speed
-        angle = self.phase + w * t
-        c, s = math.cos(angle), math.sin(angle)
-        r = self.radius
         return _make(
-            (
-                self.centre[0] + r * c,
-                self.centre[1] + r * s,
+            orbit_state(
+                self.centre,
+                self.radius,
                 self.height,
-                -r * w * s,
-                r * w * c,
-                0.0,
-                -r * w * w * c,
-                -r * w * w * s,
-                0.0,
+                self.angular_speed,
+                self.phase,
+                t,
             )
         )
 

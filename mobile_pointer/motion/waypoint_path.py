@@ -21,6 +21,7 @@ from scipy.interpolate import CubicHermiteSpline, CubicSpline
 
 from ..errors import InvalidInputError, require_positive
 from .drives import PathPoint
+from .formulas import ramp_profile, tangent_path
 from .piecewise import PiecewiseCubic
 
 __all__ = ["SpeedLimits", "WaypointDrive"]
@@ -49,17 +50,6 @@ class SpeedLimits:
         self.lateral_acceleration = require_positive(
             "lateral_acceleration", lateral_acceleration, "a value"
         )
-
-
-def _smoothstep(u: float) -> tuple[float, float, float]:
-    """S(u), its integral from 0 and dS/du: 6u^5 - 15u^4 + 10u^3."""
-    u2 = u * u
-    u3 = u2 * u
-    return (
-        u3 * (10.0 + u * (-15.0 + 6.0 * u)),
-        u3 * u * (2.5 + u * (-3.0 + u)),
-        30.0 * u2 * (1.0 - u) ** 2,
-    )
 
 
 class WaypointDrive:
@@ -130,7 +120,7 @@ class WaypointDrive:
         self.waypoint_distances = [
             float(s_grid[k * _SAMPLES_PER_SEGMENT]) for k in range(len(points))
         ]
-        curvature = max(abs(self._curvature(u)[0]) for u in grid)
+        curvature = max(abs(self._curvature(u)) for u in grid)
         cruise = limits.top_speed
         if curvature > 0.0:
             cruise = min(cruise, math.sqrt(limits.lateral_acceleration / curvature))
@@ -177,33 +167,22 @@ class WaypointDrive:
         _, (dx, dy), _ = self._curve.evaluate(u)
         return math.hypot(dx, dy)
 
-    def _curvature(self, u: float) -> tuple[float, float]:
-        """Kappa and d(kappa)/ds at u."""
-        _, (dx, dy), (ddx, ddy) = self._curve.evaluate(u)
-        dddx, dddy = self._curve.third(u)
-        g2 = dx * dx + dy * dy
-        g = math.sqrt(g2)
-        cross = dx * ddy - dy * ddx
-        kappa = cross / (g2 * g)
-        dcross = dx * dddy - dy * dddx
-        dkappa_du = (dcross * g2 - 3.0 * cross * (dx * ddx + dy * ddy)) / (g2 * g2 * g)
-        return kappa, dkappa_du / g
+    def _curvature(self, u: float) -> float:
+        """Kappa at u [1/m] (the yaw rate at unit speed)."""
+        _, first, second = self._curve.evaluate(u)
+        third = self._curve.third(u)
+        return tangent_path(0.0, first, second, third, 0.0, 0.0, 1.0, 0.0)[3]
 
     def _profile(self, t: float) -> tuple[float, float, float]:
         """s, ds/dt, d2s/dt2 of the speed profile at t."""
-        v, ramp = self.cruise_speed, self.ramp_time
-        if t <= 0.0:
-            return 0.0, 0.0, 0.0
-        if t >= self.end_time:
-            return self.length, 0.0, 0.0
-        if t < ramp:
-            step, integral, rate = _smoothstep(t / ramp)
-            return v * ramp * integral, v * step, v * rate / ramp
-        ramp_length = 0.5 * v * ramp
-        if t <= ramp + self._cruise_time:
-            return ramp_length + v * (t - ramp), v, 0.0
-        step, integral, rate = _smoothstep((self.end_time - t) / ramp)
-        return self.length - v * ramp * integral, v * step, -v * rate / ramp
+        return ramp_profile(
+            t,
+            self.cruise_speed,
+            self.ramp_time,
+            self._cruise_time,
+            self.end_time,
+            self.length,
+        )
 
     def time_at(self, s: float) -> float:
         """When the platform has driven s [m] along the path (bisection)."""
@@ -220,18 +199,15 @@ class WaypointDrive:
         """Path coordinates; heading change from the first waypoint's tangent."""
         s, speed, acc = self._profile(t)
         (u,), _, _ = self._u_of_s.evaluate(s)
-        _, (dx, dy), _ = self._curve.evaluate(u)
+        _, first, second = self._curve.evaluate(u)
         k = min(max(bisect.bisect_right(self._grid_u, u) - 1, 0), len(self._grid_u) - 1)
-        angle = math.atan2(dy, dx)
-        reference = self._grid_angle[k]
-        angle += math.tau * round((reference - angle) / math.tau)
-        kappa, dkappa_ds = self._curvature(u)
-        yaw_rate = kappa * speed
-        return (
+        return tangent_path(
             s,
-            angle - self._heading0,
+            first,
+            second,
+            self._curve.third(u),
+            self._grid_angle[k],
+            self._heading0,
             speed,
-            yaw_rate,
             acc,
-            dkappa_ds * speed * speed + kappa * acc,
         )

@@ -15,6 +15,7 @@ from collections.abc import Sequence
 from typing import NamedTuple
 
 from ..errors import InvalidInputError, require_finite
+from .formulas import constant_rates, wheel_segment
 
 __all__ = ["MAX_TIME", "WheelSpeedProfile", "WheelState", "default_wheel_speed_profile"]
 
@@ -128,30 +129,17 @@ class WheelSpeedProfile:
         """
         i = bisect.bisect_right(self.times, t) - 1
         if i >= len(self.times) - 1:  # after the last knot: constant speeds
-            tau = t - self.times[-1]
             r0, l0 = self._angle_at_knot[-1]
             wr, wl = self.right[-1], self.left[-1]
-            return _make_wheels((r0 + wr * tau, l0 + wl * tau, wr, wl, 0.0, 0.0))
-        t0, t1 = self.times[i], self.times[i + 1]
-        dt = t1 - t0
-        u = (t - t0) / dt
-        u2 = u * u
-        u3 = u2 * u
-        step = u3 * (10.0 + u * (-15.0 + 6.0 * u))  # S(u)
-        step_rate = 30.0 * u2 * (1.0 - u) ** 2 / dt  # dS/dt
-        step_integral = dt * u3 * u * (2.5 + u * (-3.0 + u))  # int_0^t S dt
-        r0, l0 = self._angle_at_knot[i]
-        dr = self.right[i + 1] - self.right[i]
-        dl = self.left[i + 1] - self.left[i]
-        elapsed = t - t0
+            return _make_wheels(constant_rates(r0, l0, wr, wl, t - self.times[-1]))
         return _make_wheels(
-            (
-                r0 + self.right[i] * elapsed + dr * step_integral,
-                l0 + self.left[i] * elapsed + dl * step_integral,
-                self.right[i] + dr * step,
-                self.left[i] + dl * step,
-                dr * step_rate,
-                dl * step_rate,
+            wheel_segment(
+                t,
+                self.times[i],
+                self.times[i + 1],
+                self._angle_at_knot[i],
+                (self.right[i], self.left[i]),
+                (self.right[i + 1], self.left[i + 1]),
             )
         )
 

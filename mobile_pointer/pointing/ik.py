@@ -9,12 +9,12 @@ derivation: ``docs/derivations.md``.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 from typing import NamedTuple, Protocol
 
 from ..errors import InvalidInputError, PointingSingularityError, require_finite
-from ..motion import FixedTarget, PlatformState, TargetTrajectory, motion_in_world
+from ..motion import FixedTarget, PlatformState, TargetTrajectory
+from .formulas import MIN_HORIZONTAL_DISTANCE, pointing_reference, wrap_angle
 
 __all__ = [
     "MIN_HORIZONTAL_DISTANCE",
@@ -23,9 +23,6 @@ __all__ = [
     "PointingReference",
     "wrap_angle",
 ]
-
-#: Horizontal target distance [m] below which the pan angle is undefined.
-MIN_HORIZONTAL_DISTANCE = 1e-6
 
 
 class PointingReference(NamedTuple):
@@ -52,24 +49,17 @@ _make_reference = PointingReference._make  # the hot path's constructor
 
 
 class Pointing(Protocol):
-    """A pointing IK: the closed form (:class:`PointingIK`) or a real head's."""
+    """A pointing IK: the closed form (:class:`PointingIK`) or a real head's.
+
+    Attributes:
+        target: The target it points at.
+    """
+
+    target: TargetTrajectory
 
     def reference(self, platform: PlatformState) -> PointingReference:
         """The desired arm trajectory at the platform's state."""
         ...
-
-
-def wrap_angle(angle: float) -> float:
-    """Wrap an angle to (-pi, pi], the shortest way round.
-
-    Args:
-        angle: Angle [rad].
-
-    Returns:
-        The equivalent angle in (-pi, pi] [rad].
-    """
-    wrapped = math.remainder(angle, math.tau)  # in [-pi, pi]
-    return math.pi if wrapped == -math.pi else wrapped
 
 
 class PointingIK:
@@ -115,53 +105,17 @@ class PointingIK:
                 undefined there.
         """
         t, x, y, heading, speed, yaw_rate, acc, yaw_acc, _ = platform
-        tx, ty, tz, tvx, tvy, tvz, tax, tay, taz = self.target.at(t)
-        # Target relative to the pivot, and its derivatives (the pivot moves
-        # with the platform reference point, in the horizontal plane).
-        dx, dy, dz = tx - x, ty - y, tz - self.pivot_height
-        px, py, pax, pay = motion_in_world(heading, speed, yaw_rate, acc)
-        vx, vy, ax, ay = tvx - px, tvy - py, tax - pax, tay - pay
-
-        rho2 = dx * dx + dy * dy
-        rho = math.sqrt(rho2)
+        target = self.target.at(t)
+        rho, *reference = pointing_reference(
+            target, (x, y, heading, speed, yaw_rate, acc, yaw_acc), self.pivot_height
+        )
         if rho < MIN_HORIZONTAL_DISTANCE:
             raise PointingSingularityError(
                 "target_in_world",
-                (tx, ty, tz),
+                tuple(target[:3]),
                 f"a point at least {MIN_HORIZONTAL_DISTANCE} m off the pan axis "
                 f"(the vertical through the pivot at ({x:.6g}, {y:.6g}, "
                 f"{self.pivot_height:.6g}) m)",
                 f"horizontal distance {rho:.3g} m: pan is undefined",
             )
-
-        # Azimuth phi = atan2(dy, dx): pan = phi - heading.
-        cross = dx * vy - dy * vx
-        phi_rate = cross / rho2
-        dot = dx * vx + dy * vy
-        phi_acc = (dx * ay - dy * ax) / rho2 - 2.0 * dot * cross / (rho2 * rho2)
-
-        # Elevation = atan2(dz, rho); the terms in tvz, taz vanish for a
-        # target at constant height (exactly: they add 0.0).
-        dist2 = rho2 + dz * dz
-        rho_rate = dot / rho
-        rho_acc = (vx * vx + vy * vy + dx * ax + dy * ay - rho_rate * rho_rate) / rho
-        tilt_rate = (-dz * rho_rate + rho * tvz) / dist2
-        tilt_acc = (
-            -dz * rho_acc / dist2
-            + 2.0 * dz * rho * rho_rate * rho_rate / (dist2 * dist2)
-            + rho * taz / dist2
-            + 2.0
-            * tvz
-            * (rho_rate * (dz * dz - rho2) - rho * dz * tvz)
-            / (dist2 * dist2)
-        )
-        return _make_reference(
-            (
-                wrap_angle(math.atan2(dy, dx) - heading),
-                math.atan2(dz, rho),
-                phi_rate - yaw_rate,
-                tilt_rate,
-                phi_acc - yaw_acc,
-                tilt_acc,
-            )
-        )
+        return _make_reference(reference)

@@ -8,10 +8,11 @@ vector). Pinocchio stores the continuous joints (heading, pan) as
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable, Sequence
 
 import numpy as np
+
+from .formulas import write_configuration
 
 __all__ = [
     "ARM_JOINTS",
@@ -50,11 +51,5 @@ def to_pinocchio(
         ``(x, y, cos heading, sin heading, cos pan, sin pan, tilt)``.
     """
     qp = np.empty(NQ_PINOCCHIO) if out is None else out
-    qp[0] = q[0]
-    qp[1] = q[1]
-    qp[2] = math.cos(q[2])
-    qp[3] = math.sin(q[2])
-    qp[4] = math.cos(q[3])
-    qp[5] = math.sin(q[3])
-    qp[6] = q[4]
+    write_configuration(qp, q[0], q[1], q[2], q[3], q[4])
     return qp

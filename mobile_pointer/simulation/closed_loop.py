@@ -5,8 +5,8 @@ Platform state, pointing IK (Eq. 6, corrected), computed torque (Eqs. 18,
 order. This is the integrator's hot path: preallocated arrays, no look-ups,
 no checks (the scenario was checked once). See ``docs/derivations.md``.
 
-Real-world conditions (issue 11) enter here too: the desired tilt is clamped
-to the URDF range, the applied torque may saturate, a platform yaw
+Real-world conditions (``docs/robustness.md``) enter here too: the desired
+angles are clamped to the URDF range, the applied torque may saturate, a platform yaw
 disturbance may move the plant's platform (not the controller's), and the
 torque may be held from the last controller tick (discrete control).
 """
@@ -14,88 +14,20 @@ torque may be held from the last controller tick (discrete control).
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import NamedTuple
 
 import numpy as np
 
 from ..control import ArmController, ArmRange, clamp_reference
+from ..control.formulas import saturate
 from ..dynamics import PrescribedPlatformPlant
 from ..motion import PlatformState, PlatformTrajectory, motion_in_world
 from ..pointing import Pointing, PointingReference, wrap_angle
+from .samples import HeldCommand, LoopSample
 
-__all__ = ["ClosedLoop", "HeldCommand", "LoopSample"]
+__all__ = ["ClosedLoop", "Disturbance", "saturate_pair"]
 
 #: ``t -> (heading offset, yaw rate, yaw acceleration)`` of a disturbance.
 Disturbance = Callable[[float], tuple[float, float, float]]
-
-
-class LoopSample(NamedTuple):
-    """Everything the loop computes at one instant (SI units, radians).
-
-    Attributes:
-        x: Platform reference point, world x [m].
-        y: World y [m].
-        heading: Platform heading [rad].
-        speed: Platform speed along its heading [m/s].
-        yaw_rate: Platform yaw rate [rad/s].
-        pan_des: Desired pan, in (-pi, pi] [rad].
-        tilt_des: Desired tilt [rad].
-        pan_rate_des: Desired pan rate [rad/s].
-        tilt_rate_des: Desired tilt rate [rad/s].
-        pan_acc_des: Desired pan acceleration [rad/s^2].
-        tilt_acc_des: Desired tilt acceleration [rad/s^2].
-        tau_pan: Pan torque the controller commands [N m].
-        tau_tilt: Tilt torque the controller commands [N m].
-        pan_error: Pan pointing error, wrapped to (-pi, pi] [rad].
-        tilt_error: Tilt error [rad].
-        pan_acc: Pan acceleration of the plant [rad/s^2].
-        tilt_acc: Tilt acceleration of the plant [rad/s^2].
-        pan_measured: Pan the controller last measured [rad].
-        tilt_measured: Tilt the controller last measured [rad].
-        tau_pan_applied: Pan torque the plant receives (saturated) [N m].
-        tau_tilt_applied: Tilt torque the plant receives [N m].
-    """
-
-    x: float
-    y: float
-    heading: float
-    speed: float
-    yaw_rate: float
-    pan_des: float
-    tilt_des: float
-    pan_rate_des: float
-    tilt_rate_des: float
-    pan_acc_des: float
-    tilt_acc_des: float
-    tau_pan: float
-    tau_tilt: float
-    pan_error: float
-    tilt_error: float
-    pan_acc: float
-    tilt_acc: float
-    pan_measured: float
-    tilt_measured: float
-    tau_pan_applied: float
-    tau_tilt_applied: float
-
-
-class HeldCommand(NamedTuple):
-    """The torque held since the last controller tick, and what it saw.
-
-    Attributes:
-        tau_pan: Commanded pan torque [N m].
-        tau_tilt: Commanded tilt torque [N m].
-        pan_measured: The tick's measured pan [rad].
-        tilt_measured: The tick's measured tilt [rad].
-    """
-
-    tau_pan: float
-    tau_tilt: float
-    pan_measured: float
-    tilt_measured: float
-
-
-_make_sample = LoopSample._make  # the hot path's constructor
 
 
 class ClosedLoop:
@@ -136,23 +68,19 @@ class ClosedLoop:
         self._qd = np.zeros(5)
         self._vd = np.zeros(5)
         self._ad = np.zeros(3)
+        self._qd_offset = 0.0
         self.last_time = 0.0
 
     def sample(
-        self,
-        t: float,
-        pan: float,
-        tilt: float,
-        pan_rate: float,
-        tilt_rate: float,
-        held: HeldCommand | None = None,
-    ) -> LoopSample:
-        """Everything at time t [s] for the arm state given [rad, rad/s].
+        self, t: float, state: np.ndarray, held: HeldCommand | None = None
+    ) -> LoopSample[float]:
+        """Everything at time t [s] for the arm state ``(pan, tilt, rates)``.
 
         With ``held`` the plant gets the held command (discrete control);
         the errors are still those of the true state against the reference.
         """
-        p, reference = self._prepare(t, pan, tilt, pan_rate, tilt_rate)
+        pan, tilt, pan_rate, tilt_rate = state.tolist()
+        p, reference, reached = self._prepare(t, pan, tilt, pan_rate, tilt_rate)
         q, v, a = self._q, self._v, self._a
         tau_pan, tau_tilt, pan_error, tilt_error = self.controller.command(
             t, q, v, a, reference
@@ -162,21 +90,30 @@ class ClosedLoop:
             tau_pan, tau_tilt, pan_measured, tilt_measured = held
         applied_pan, applied_tilt = tau_pan, tau_tilt
         if self.torque_limits is not None:
-            applied_pan, applied_tilt = saturate(tau_pan, tau_tilt, self.torque_limits)
+            applied_pan, applied_tilt = saturate_pair(
+                tau_pan, tau_tilt, self.torque_limits
+            )
         heading = p.heading
         if self.disturbance is not None:
             q, v, a = self._disturbed(t)
             heading = q[2]
-            pan_error = wrap_angle(pan_error + q[2] - p.heading)
+            pan_error = wrap_angle(pan_error + self._qd_offset)
         pan_acc, tilt_acc = self.plant.arm_acceleration(
             q, v, a, (applied_pan, applied_tilt)
         )
+        target = self.pointing.target.at(t)
         return LoopSample(
             p.x,
             p.y,
             heading,
             p.speed,
             p.yaw_rate,
+            p.acceleration,
+            p.yaw_acceleration,
+            pan,
+            tilt,
+            pan_rate,
+            tilt_rate,
             *reference,
             tau_pan,
             tau_tilt,
@@ -188,28 +125,37 @@ class ClosedLoop:
             tilt_measured,
             applied_pan,
             applied_tilt,
+            target[0],
+            target[1],
+            target[2],
+            1.0 if reached else 0.0,
         )
 
     def _prepare(
         self, t: float, pan: float, tilt: float, pan_rate: float, tilt_rate: float
-    ) -> tuple[PlatformState, PointingReference]:
-        """Platform state, clamped reference; fills the q, v, a work arrays."""
+    ) -> tuple[PlatformState, PointingReference, bool]:
+        """Platform state, clamped reference, whether the target was in reach.
+
+        Fills the q, v, a work arrays.
+        """
         self.last_time = t
         p = self.platform.state(t)
         _, x, y, heading, speed, yaw_rate, acc, yaw_acc, _ = p
         reference = self.pointing.reference(p)
-        if not self.limits.reaches(reference):
+        reached = self.limits.reaches(reference)
+        if not reached:
             reference = clamp_reference(reference, self.limits)
         vx, vy, ax, ay = motion_in_world(heading, speed, yaw_rate, acc)
         q, v, a = self._q, self._v, self._a
         q[0], q[1], q[2], q[3], q[4] = x, y, heading, pan, tilt
         v[0], v[1], v[2], v[3], v[4] = vx, vy, yaw_rate, pan_rate, tilt_rate
         a[0], a[1], a[2] = ax, ay, yaw_acc
-        return p, reference
+        return p, reference, reached
 
     def _disturbed(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """The plant's platform: the nominal one with the yaw disturbance."""
         offset, rate, acceleration = self.disturbance(t)  # type: ignore[misc]
+        self._qd_offset = offset
         qd, vd, ad = self._qd, self._vd, self._ad
         qd[:], vd[:], ad[:] = self._q, self._v, self._a
         qd[2] += offset
@@ -236,24 +182,20 @@ class ClosedLoop:
     def rhs(self, t: float, state: np.ndarray) -> tuple[float, float, float, float]:
         """d/dt of ``(pan, tilt, pan_rate, tilt_rate)`` (for ``solve_ivp``)."""
         pan, tilt, pan_rate, tilt_rate = state.tolist()
-        _, reference = self._prepare(t, pan, tilt, pan_rate, tilt_rate)
+        _, reference, _ = self._prepare(t, pan, tilt, pan_rate, tilt_rate)
         q, v, a = self._q, self._v, self._a
         command = self.controller.command(t, q, v, a, reference)
         torque = command[0], command[1]
         if self.torque_limits is not None:
-            torque = saturate(torque[0], torque[1], self.torque_limits)
+            torque = saturate_pair(torque[0], torque[1], self.torque_limits)
         if self.disturbance is not None:
             q, v, a = self._disturbed(t)
         pan_acc, tilt_acc = self.plant.arm_acceleration(q, v, a, torque)
         return pan_rate, tilt_rate, pan_acc, tilt_acc
 
 
-def saturate(
+def saturate_pair(
     tau_pan: float, tau_tilt: float, limits: tuple[float, float]
 ) -> tuple[float, float]:
     """Each torque clipped to ``[-limit, limit]`` [N m]."""
-    pan_limit, tilt_limit = limits
-    return (
-        min(max(tau_pan, -pan_limit), pan_limit),
-        min(max(tau_tilt, -tilt_limit), tilt_limit),
-    )
+    return saturate(tau_pan, limits[0]), saturate(tau_tilt, limits[1])

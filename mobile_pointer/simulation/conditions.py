@@ -6,6 +6,7 @@ ideal case, so that the ideal run takes exactly the paper's path.
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -20,6 +21,7 @@ from ..dynamics import (
     with_payload,
 )
 from ..motion import PlatformState
+from ..motion.formulas import yaw_disturbance as yaw_disturbance_at
 from ..robot import Robot
 from .closed_loop import Disturbance
 from .conditions_schema import DisturbanceConfig, ModelErrorConfig, SensorsConfig
@@ -95,16 +97,7 @@ def yaw_disturbance(config: DisturbanceConfig) -> Disturbance | None:
     if amplitude == 0.0:
         return None
     omega = math.tau * config.yaw_frequency
-
-    def disturbance(t: float) -> tuple[float, float, float]:
-        c, s = math.cos(omega * t), math.sin(omega * t)
-        return (
-            amplitude / (omega * omega) * (1.0 - c),
-            amplitude / omega * s,
-            amplitude * c,
-        )
-
-    return disturbance
+    return functools.partial(yaw_disturbance_at, amplitude, omega)
 
 
 def controller_model(robot: Robot, method: str, error: ModelErrorConfig) -> ArmDynamics:

@@ -18,7 +18,7 @@ from scipy.integrate import solve_ivp
 
 from ..control import DiscreteController
 from ..errors import ScenarioError
-from .closed_loop import ClosedLoop, HeldCommand, saturate
+from .closed_loop import ClosedLoop, HeldCommand, saturate_pair
 from .conditions import Sensors
 from .run import uniform_times
 
@@ -120,7 +120,7 @@ def run_discrete(
         t1 = max(t1, math.nextafter(float(t0), math.inf))
         torque = (command.tau_pan, command.tau_tilt)
         if limits is not None:
-            torque = saturate(*torque, limits)
+            torque = saturate_pair(*torque, limits)
         solution = solve_ivp(
             loop.plant_rhs,
             (float(t0), t1),

@@ -18,7 +18,8 @@ from typing import Any
 
 from ..robot import ARM_JOINTS
 from .folder import check_output_folder, inject_fault, new_staging, swap_into_place
-from .run import CSV_COLUMNS, Run
+from .run import Run
+from .samples import CSV_COLUMNS
 
 __all__ = ["check_output_folder", "summary_document", "write_csv", "write_results"]
 

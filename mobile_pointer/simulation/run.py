@@ -10,33 +10,10 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from ..control import GainSchedule
+from ..motion import PlatformDemands
 from ..robot import ARM_JOINTS, JointLimits
-from .closed_loop import LoopSample
 
-__all__ = [
-    "CSV_COLUMNS",
-    "JointPair",
-    "PanAxisCrossingError",
-    "Run",
-    "Sampled",
-    "uniform_times",
-]
-
-#: Trajectory CSV columns, in order (SI units, radians). ``pan_des`` is the
-#: desired pan on the same turn as the actual pan (within pi of it), so the
-#: two can be plotted together; the error ``pan_error`` is wrapped.
-CSV_COLUMNS = (
-    "t",
-    *LoopSample._fields[:5],
-    "pan",
-    "tilt",
-    "pan_rate",
-    "tilt_rate",
-    *LoopSample._fields[5:],
-    "target_x",
-    "target_y",
-    "target_z",
-)
+__all__ = ["JointPair", "PanAxisCrossingError", "Run", "uniform_times"]
 
 
 class JointPair(NamedTuple):
@@ -68,29 +45,6 @@ class PanAxisCrossingError(Exception):
         self.time = time
 
 
-class Sampled(NamedTuple):
-    """What an integration path gives the run (the reference or the fast one).
-
-    Attributes:
-        columns: ``CSV_COLUMNS`` -> array, plus any extra the path keeps
-            (``pan_des`` still in (-pi, pi]).
-        error_at_tf: Pan and tilt errors at exactly t_f [rad].
-        rhs_evaluations: Right-hand-side evaluations.
-        wall_time_s: Integration wall time [s].
-        dense: ``t -> (pan, tilt, pan_rate, tilt_rate)`` at any time.
-        unreachable_samples: Output samples with the target out of range.
-        platform: The platform's demands (``demands.peak_demands``).
-    """
-
-    columns: dict[str, np.ndarray]
-    error_at_tf: JointPair
-    rhs_evaluations: int
-    wall_time_s: float
-    dense: Callable[[Any], np.ndarray]
-    unreachable_samples: int
-    platform: dict[str, Any]
-
-
 @dataclass
 class Run:
     """One closed-loop run.
@@ -107,7 +61,7 @@ class Run:
         configuration: ``t -> (x, y, heading, pan, tilt)`` at any time of the
             run, from the integrator's dense output (for animations).
         target: ``t -> (x, y, z)`` of the target [m] at any time of the run.
-        platform: What the path demands of the wheels (``platform_demands``).
+        platform: What the path demands of the wheels.
         integration_tolerance: ``atol + rtol max|angle|`` per joint [rad]:
             errors below it are the integrator's, not the controller's.
         limits: The URDF's arm joint limits (reported against the run).
@@ -131,7 +85,7 @@ class Run:
     torque_limited: bool = False
     unreachable_time: float = 0.0
     integration_tolerance: JointPair | None = None
-    platform: dict[str, Any] = field(default_factory=dict)
+    platform: PlatformDemands | None = None
 
     def warnings(self) -> list[str]:
         """What a user should know: missed tolerance, limits exceeded."""
@@ -200,7 +154,7 @@ class Run:
                 j: peak(f"{j}_rate") > lim.velocity for j, lim in self.limits.items()
             },
             **self.condition_metrics(),
-            "platform": dict(self.platform),
+            "platform": self.platform.to_json() if self.platform else {},
             "warnings": self.warnings(),
             "rhs_evaluations": self.rhs_evaluations,
             "wall_time_s": self.wall_time_s,

@@ -16,29 +16,27 @@ import math
 
 import numpy as np
 
-from ..control import (
-    GAIN_SETS,
-    ArmRange,
-    GainSchedule,
-)
+from ..control import GAIN_SETS, GainSchedule
 from ..errors import InvalidInputError, PointingSingularityError, ScenarioError
-from ..pointing import HeadPointingIK, Pointing, PointingIK
 from ..robot import ARM_JOINTS, Robot
-from .conditions import controller_model, plant_model, yaw_disturbance
 from .gain_design import design_gains
-from .reference_path import run_reference
-from .run import (
-    CSV_COLUMNS,
-    JointPair,
-    PanAxisCrossingError,
-    Run,
-    Sampled,
-    uniform_times,
-)
+from .parts import IntegrationPath, loop_parts
+from .reference_path import ReferencePath
+from .run import JointPair, PanAxisCrossingError, Run, uniform_times
+from .samples import CSV_COLUMNS, Sampled
 from .schema import MAX_RHS_EVALUATIONS, Scenario
 from .stiffness import RK45_STABILITY, rk45_estimate
 
 __all__ = ["RK45_STABILITY", "PointingSimulation", "rk45_estimate", "simulate"]
+
+
+def integration_path(method: str) -> IntegrationPath:
+    """The path that integrates ``simulation.method``."""
+    if method == "RK45-fast":
+        from .fast import FastPath  # numba loads only for it
+
+        return FastPath()
+    return ReferencePath()
 
 
 class PointingSimulation:
@@ -58,23 +56,8 @@ class PointingSimulation:
     def __init__(self, robot: Robot, scenario: Scenario) -> None:
         self.robot = robot
         self.scenario = scenario
-        self.platform = scenario.platform_trajectory(robot)
-        self.target = scenario.target_trajectory()
-        self.pointing: Pointing = (
-            PointingIK(self.target, robot.parameters.pivot_height)
-            if robot.closed_form_pointing
-            else HeadPointingIK(robot, self.target)
-        )
-        self.plant = plant_model(robot, scenario.model_error)
-        self.controller_dynamics = controller_model(
-            robot, scenario.arm.controller_model, scenario.model_error
-        )
-        efforts = (robot.arm_limits["pan"].effort, robot.arm_limits["tilt"].effort)
-        urdf = scenario.actuators.limits == "urdf"
-        self.torque_limits = efforts if urdf else None
-        self.disturbance = yaw_disturbance(scenario.disturbance)
-        pan, tilt = robot.arm_limits["pan"], robot.arm_limits["tilt"]
-        self.limits = ArmRange(pan.lower, pan.upper, tilt.lower, tilt.upper)
+        self.parts = loop_parts(robot, scenario)
+        self.path = integration_path(scenario.simulation.method)
         for k, joint in enumerate(ARM_JOINTS):
             value, limit = scenario.arm.initial_position[k], robot.arm_limits[joint]
             if not limit.lower <= value <= limit.upper:
@@ -85,7 +68,7 @@ class PointingSimulation:
                     f"(the URDF's limits of {robot.name}'s {joint} joint)",
                 )
         try:
-            self.pointing.reference(self.platform.state(0.0))
+            self.parts.pointing.reference(self.parts.platform.state(0.0))
         except PointingSingularityError as exc:
             raise self._singular(exc, "at t = 0 s") from None
         self._schedules: dict[str, GainSchedule] = {}
@@ -116,10 +99,7 @@ class PointingSimulation:
                 f"the {name} gains put the fastest pole at {pole:.3g} 1/s, so "
                 f"RK45 would need about {evaluations:.2g} right-hand sides",
             )
-        if sc.simulation.method == "RK45-fast":
-            from .fast.path import require_covered  # numba loads only for it
-
-            require_covered(self, schedule)
+        self.path.require_covered(self.parts, schedule)
         self._schedules[name] = schedule
         return schedule
 
@@ -152,39 +132,26 @@ class PointingSimulation:
         schedule = self._schedule(name)
         times = uniform_times(sc.simulation.duration, sc.simulation.output_rate)
         try:
-            if sc.simulation.method == "RK45-fast":
-                sampled = self._run_fast(schedule, times)
-            else:
-                sampled = run_reference(self, name, schedule, times)
+            sampled = self.path.run(self.parts, schedule, times)
         except PanAxisCrossingError as crossing:
             try:
-                self.pointing.reference(self.platform.state(crossing.time))
+                self.parts.pointing.reference(self.parts.platform.state(crossing.time))
             except PointingSingularityError as exc:
                 raise self._singular(exc, f"at t = {crossing.time:.6g} s") from None
             raise
         return self._assemble(name, schedule, sampled)
 
-    def _run_fast(self, schedule: GainSchedule, times: np.ndarray) -> Sampled:
-        """The compiled fast path (imported here: numba loads only for it)."""
-        from .fast.path import run_fast
-
-        return run_fast(self, schedule, times)
-
-    def _assemble(
-        self,
-        name: str,
-        schedule: GainSchedule,
-        sampled: Sampled,
-    ) -> Run:
+    def _assemble(self, name: str, schedule: GainSchedule, sampled: Sampled) -> Run:
         """The run from what its integration path sampled."""
         sc = self.scenario
         columns, dense = sampled.columns, sampled.dense
         # The desired pan on the actual pan's turn (the IK gives (-pi, pi]).
         turns = np.round((columns["pan"] - columns["pan_des"]) / (2.0 * math.pi))
         columns["pan_des"] = columns["pan_des"] + 2.0 * math.pi * turns
+        platform, target = self.parts.platform, self.parts.target
 
         def configuration(t: float) -> np.ndarray:
-            p = self.platform.state(t)
+            p = platform.state(t)
             pan, tilt, _, _ = dense(t)
             return np.array([p.x, p.y, p.heading, pan, tilt])
 
@@ -193,14 +160,14 @@ class PointingSimulation:
             schedule=schedule,
             columns={k: columns[k] for k in CSV_COLUMNS},
             horizon=sc.gains.horizon,
-            error_at_tf=sampled.error_at_tf,
+            error_at_tf=JointPair(sampled.at_tf.pan_error, sampled.at_tf.tilt_error),
             e_max=JointPair(sc.gains.pan.e_max, sc.gains.tilt.e_max),
             rhs_evaluations=sampled.rhs_evaluations,
             wall_time_s=sampled.wall_time_s,
             configuration=configuration,
-            target=lambda t: np.array(self.target.at(t)[:3]),
+            target=lambda t: np.array(target.at(t)[:3]),
             limits={j: self.robot.arm_limits[j] for j in ARM_JOINTS},
-            torque_limited=self.torque_limits is not None,
+            torque_limited=self.parts.torque_limits is not None,
             unreachable_time=sampled.unreachable_samples / sc.simulation.output_rate,
             integration_tolerance=JointPair(
                 *(

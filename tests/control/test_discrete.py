@@ -14,7 +14,7 @@ from mobile_pointer.control import (
     controller_for_law,
 )
 from mobile_pointer.motion import motion_in_world
-from mobile_pointer.simulation import ClosedLoop, PointingSimulation, design_gains
+from mobile_pointer.simulation import ClosedLoop, design_gains, loop_parts
 from mobile_pointer.simulation.conditions import Sensors
 from mobile_pointer.simulation.piecewise import run_discrete
 
@@ -43,7 +43,7 @@ def test_zero_order_hold_converges_at_first_order(robot):
 
 
 def _loop_parts(robot, scenario):
-    sim = PointingSimulation(robot, scenario)
+    sim = loop_parts(robot, scenario)
     law = controller_for_law(
         "computed_torque", sim.controller_dynamics, design_gains(scenario, "optimal")
     )

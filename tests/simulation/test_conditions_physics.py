@@ -17,7 +17,7 @@ from scipy.integrate import solve_ivp
 
 import mobile_pointer as mp
 from mobile_pointer.robot import default_urdf_path, to_pinocchio
-from mobile_pointer.simulation import PointingSimulation
+from mobile_pointer.simulation import loop_parts
 
 URDF = ET.parse(default_urdf_path())
 JOINTS = {j.get("name"): j for j in URDF.iter("joint")}
@@ -68,7 +68,7 @@ def _tilt_gravity(model, tilt):
 def test_payload_is_on_the_plant_only(robot):
     """The plant holds m g d cos(tilt) more; the controller's model is the URDF's."""
     mass, distance = 1.5, 0.25
-    sim = PointingSimulation(
+    sim = loop_parts(
         robot,
         mp.load_scenario(
             {"model_error": {"payload_mass": mass, "payload_distance": distance}}
@@ -89,7 +89,7 @@ def test_payload_is_on_the_plant_only(robot):
 def test_scaled_controller_model_matches_the_hand_formula(robot):
     """M_22 = I_t + m c^2 with m and I_t scaled (Eq. 16), the plant unchanged."""
     p = robot.parameters
-    sim = PointingSimulation(
+    sim = loop_parts(
         robot,
         mp.load_scenario(
             {"model_error": {"mass_scale": [1.0, 2.0], "inertia_scale": [1.0, 3.0]}}

@@ -28,8 +28,8 @@ MOVING = {
         "waypoints": [[0, 5, 3, 2], [4, 2, 6, 3], [10, 8, 2, 1]],
     },
 }
-# Differences from the reference (same evaluations): the state by the
-# integrator's rounding, the rest as derivatives of it.
+# The state's difference from the reference is the integrator's error, at
+# most 1e4 times these; the rest of a row is a function of time (rounding).
 TOLERANCE = {
     "pan": 1e-9,
     "tilt": 1e-9,
@@ -60,31 +60,33 @@ def _both(robot, changes, gains="optimal"):
 
 
 def _assert_same_run(reference, fast):
-    """The same run, to rounding when the two take the same steps.
+    """The same run, to the integrator's error.
 
-    Last-bit differences in the right-hand sides can move a step size (the
-    error estimate cancels to ~1e-7 of the stages); then the runs differ by
-    the integrator's error, and both must stay within it.
+    The two paths take the same number of steps, but not the same steps: in
+    the first steps the error estimate is at the level of rounding (the
+    arm starts at rest), so last-bit differences of the right-hand sides
+    (RNEA here, ABA there) move the step sizes, from the third step on by
+    up to 1e-3 of a step. The state then differs by the integrator's error
+    (1e-9 rad on the paper run), and what is a function of time alone (the
+    platform, the target, the desired angles) by rounding.
     """
-    same_steps = fast.rhs_evaluations == reference.rhs_evaluations
-    if not same_steps:
-        assert abs(fast.rhs_evaluations - reference.rhs_evaluations) <= (
-            0.05 * reference.rhs_evaluations
-        )
-    band = 1.0 if same_steps else 1e4
+    assert abs(fast.rhs_evaluations - reference.rhs_evaluations) <= (
+        0.05 * reference.rhs_evaluations
+    )
     for column, values in reference.columns.items():
-        # Platform, desired angles and target: the same formulas, compiled.
-        tolerance = band * TOLERANCE.get(
-            column, 1e-12 * max(1.0, np.max(np.abs(values)))
+        rounding = 1e-12 * max(1.0, np.max(np.abs(values)))
+        tolerance = (
+            1e4 * TOLERANCE.get(column, rounding) if column in TOLERANCE else rounding
         )
         difference = np.max(np.abs(fast.columns[column] - values))
         assert difference <= tolerance, (column, difference)
     for joint in ("pan", "tilt"):
         assert getattr(fast.error_at_tf, joint) == pytest.approx(
-            getattr(reference.error_at_tf, joint), abs=band * 1e-9
+            getattr(reference.error_at_tf, joint), abs=1e-5
         )
-    if same_steps:
-        assert fast.platform == reference.platform
+    for name, value in reference.platform.to_json().items():
+        got = getattr(fast.platform, name)
+        assert got == (value if value is None else pytest.approx(value, rel=1e-12))
     assert fast.unreachable_time == reference.unreachable_time
 
 
@@ -258,18 +260,18 @@ def test_on_the_same_steps_the_trajectories_agree_to_1e_9_rad(robot):
     """The fast path's own steps replayed on the reference loop: only the
     right-hand sides' rounding differs."""
     scenario = mp.load_scenario({"target": MOVING["orbit"]})
-    sim = PointingSimulation(robot, scenario)
+    parts = PointingSimulation(robot, scenario).parts
     schedule = design_gains(scenario, "optimal")
     table = loop_table(
-        sim.platform,
-        sim.target,
+        parts.platform,
+        parts.target,
         robot.parameters.pivot_height,
         schedule.at(0.0),
-        sim.limits,
+        parts.limits,
     )
     fast = FastLoop(robot.model).integrate(table, 10.0, np.zeros(4), 1e-7, 1e-9)
-    law = controller_for_law("computed_torque", sim.controller_dynamics, schedule)
-    loop = ClosedLoop(sim.platform, sim.pointing, law, sim.plant, sim.limits)
+    law = controller_for_law("computed_torque", parts.controller_dynamics, schedule)
+    loop = ClosedLoop(parts.platform, parts.pointing, law, parts.plant, parts.limits)
     replayed = _replay(lambda t, y: loop.rhs(t, y), fast.steps, np.zeros(4))
     times = np.linspace(0.0, 10.0, 1001)
     reference = type(fast)(replayed, 0)(times)

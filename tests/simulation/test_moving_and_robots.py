@@ -3,6 +3,7 @@ each against the linear error dynamics of Eq. 26 or an independent run."""
 
 from __future__ import annotations
 
+import dataclasses
 import subprocess
 import sys
 from pathlib import Path
@@ -71,7 +72,9 @@ def test_the_paper_robot_through_the_general_ik_runs_the_same_loop(robot):
     scenario = mp.load_scenario({"simulation": {"duration": 3.0}})
     closed = PointingSimulation(robot, scenario)
     general = PointingSimulation(robot, scenario)
-    general.pointing = HeadPointingIK(robot, general.target)
+    general.parts = dataclasses.replace(
+        general.parts, pointing=HeadPointingIK(robot, general.parts.target)
+    )
     a, b = closed.run("optimal"), general.run("optimal")
     for column in ("pan", "tilt", "tau_pan", "tau_tilt", "pan_des", "tilt_des"):
         np.testing.assert_allclose(

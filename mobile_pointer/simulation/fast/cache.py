@@ -4,8 +4,8 @@ numba checks a cached function against its own file only, not against the
 compiled functions and constants it takes from other files, so an edit to
 :mod:`.motion` would leave :mod:`.dp5`'s cached code stale. The cache folder
 is therefore named by a hash of every source the compiled code reads
-(``SOURCES``) and of numba's version: any change compiles afresh (15-20 s,
-once). The folder is the package's ``__pycache__`` if writable, else
+(``SOURCES``) and of numba's version: any change there compiles afresh
+(about 30 s of CPU, once). The folder is the package's ``__pycache__`` if writable, else
 ``$NUMBA_CACHE_DIR``, ``~/.cache/mobile-pointer`` or the temporary folder.
 """
 
@@ -24,11 +24,22 @@ from numba.core import config as numba_config
 __all__ = ["SOURCES", "cache_folder", "compiled_here"]
 
 _HERE = Path(__file__).resolve().parent
-#: The files whose code or constants the compiled functions use.
+_PACKAGE = _HERE.parents[1]
+#: The files whose code or constants the compiled functions use: the compiled
+#: modules of this folder, the formulas modules numba compiles
+#: (``jit.FORMULAS``) and the modules constants are frozen from. (The driver
+#: and the path run in Python: an edit there compiles nothing.)
 SOURCES = (
-    *sorted(_HERE.glob("*.py")),
+    *(
+        _HERE / f"{name}.py"
+        for name in ("jit", "tables", "layout", "motion", "kernels", "dp5", "rows")
+    ),
+    *(
+        _PACKAGE / layer / "formulas.py"
+        for layer in ("robot", "motion", "pointing", "control")
+    ),
+    _HERE.parent / "samples.py",  # COLUMN
     _HERE.parent / "piecewise.py",  # DIVERGED_RATE
-    _HERE.parents[1] / "pointing" / "ik.py",  # MIN_HORIZONTAL_DISTANCE
 )
 
 

@@ -10,40 +10,29 @@ converted or allocated per evaluation.
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import NamedTuple
 
 import numpy as np
 import pinocchio as pin
 
 from ..run import PanAxisCrossingError
-from .dp5 import S_COUNT, S_ERROR, S_EVALUATIONS, STEP_COLUMNS, integrate
-from .kernels import W_HELD, W_TICK_STATE, W_TIME, WORK_SIZE
+from ..samples import COLUMN, LoopSample
+from .dp5 import STEP_COLUMNS, integrate
+from .layout import (
+    PROGRESS,
+    SLOT,
+    LoopArrays,
+    Progress,
+    Request,
+    Scratch,
+    Status,
+    loop_ref,
+)
 from .rows import dense, sample
 from .tables import LoopTable
 
-__all__ = ["DivergedError", "FastLoop", "FastSolution", "SampleColumns"]
+__all__ = ["DivergedError", "FastLoop", "FastSolution"]
 
 _CHUNK = 1024  # accepted steps kept per chunk
-#: Columns of :meth:`FastLoop.sample`'s rows after ``LoopSample``'s 21.
-SampleColumns = (
-    "pan",
-    "tilt",
-    "pan_rate",
-    "tilt_rate",
-    "target_x",
-    "target_y",
-    "target_z",
-    "reached",
-    "acceleration",
-    "yaw_acceleration",
-)
-
-
-class _Workspace(NamedTuple):
-    """Pinocchio's inputs and outputs, shared with the compiled code."""
-
-    io: tuple[np.ndarray, ...]
-    status: np.ndarray
 
 
 class FastSolution:
@@ -85,40 +74,34 @@ class FastLoop:
         self.controller = model.createData()
         self.plant = self.plant_model.createData()
         nq, nv = model.nq, model.nv
-        self.qp, self.v, self.a = np.zeros(nq), np.zeros(nv), np.zeros(nv)
-        self.qp_plant, self.v_plant = np.zeros(nq), np.zeros(nv)
-        self.a0 = np.zeros(nv)
-        self._space = _Workspace(
-            (
-                self.qp,
-                self.v,
-                self.a,
-                self.qp_plant,
-                self.v_plant,
-                self.a0,
-                self.controller.tau,  # views: Pinocchio writes, numba reads
-                self.plant.M,
-                self.plant.tau,
-                np.zeros(WORK_SIZE),
-                np.zeros(9),
-            ),
-            np.zeros(3, dtype=np.int64),
+        self.arrays = LoopArrays(
+            q=np.zeros(nq),
+            v=np.zeros(nv),
+            a=np.zeros(nv),
+            q_plant=np.zeros(nq),
+            v_plant=np.zeros(nv),
+            a_plant=np.zeros(nv),
+            tau=self.controller.tau,  # views: Pinocchio writes, numba reads
+            mass=self.plant.M,
+            bias=self.plant.tau,
+            sample=np.zeros(len(LoopSample._fields)),
+            scratch=np.zeros(len(Scratch._fields)),
+            progress=np.zeros(len(Progress._fields), dtype=np.int64),
         )
         self._check_views()
 
     def _check_views(self) -> None:
         """The compiled code reads Pinocchio's results through these views."""
-        io = self._space.io
-        tau, mass, bias = io[6], io[7], io[8]
+        arrays = self.arrays
         q = pin.neutral(self.model)
         ones = np.ones(self.model.nv)
         expected = pin.rnea(self.model, self.controller, q, ones, ones)
         expected_mass = pin.crba(self.plant_model, self.plant, q)
         expected_bias = pin.rnea(self.plant_model, self.plant, q, ones, ones)
         for view, value in (
-            (tau, expected),
-            (mass, expected_mass),
-            (bias, expected_bias),
+            (arrays.tau, expected),
+            (arrays.mass, expected_mass),
+            (arrays.bias, expected_bias),
         ):
             if not np.array_equal(view, value):  # pragma: no cover - a binding change
                 raise RuntimeError("Pinocchio's data.tau / data.M are no views here")
@@ -150,37 +133,41 @@ class FastLoop:
             DivergedError: If an arm rate passes ``DIVERGED_RATE`` (ticks).
             RuntimeError: If the step size underflows.
         """
-        io, status = self._space
-        work = io[9]
+        arrays = self.arrays
+        scratch, progress = arrays.scratch, arrays.progress
         chunk = np.empty((_CHUNK, STEP_COLUMNS))
         kept: list[np.ndarray] = []
         model, controller = self.model, self.controller
         plant_model, plant = self.plant_model, self.plant
-        qp, v, a, a0 = self.qp, self.v, self.a, self.a0
-        qpp, vp = self.qp_plant, self.v_plant
+        q, v, a = arrays.q, arrays.v, arrays.a
+        q_plant, v_plant, a_plant = arrays.q_plant, arrays.v_plant, arrays.a_plant
         rnea, crba = pin.rnea, pin.crba
         y = np.asarray(y0, dtype=float)
         tick_times = np.zeros(0) if ticks is None else np.asarray(ticks, dtype=float)
-        steps = integrate(
-            0.0, duration, y, rtol, atol, table, io, chunk, status, tick_times
-        )
-        for code in steps:
-            if code == 0:
-                rnea(model, controller, qp, v, a)
-                crba(plant_model, plant, qpp)
-                rnea(plant_model, plant, qpp, vp, a0)
-            elif code == 3:  # between ticks: the plant alone
-                crba(plant_model, plant, qpp)
-                rnea(plant_model, plant, qpp, vp, a0)
-            elif code == 2:
+        ref = loop_ref(table, arrays)
+        steps = integrate(0.0, duration, y, rtol, atol, ref, chunk, tick_times)
+        # Plain ints in the loop: an enum member's look-up costs 0.1 us.
+        need_loop, need_plant = Request.NEED_LOOP.value, Request.NEED_PLANT.value
+        need_tick = Request.NEED_TICK.value
+        for request in steps:
+            if request == need_loop:
+                rnea(model, controller, q, v, a)
+                crba(plant_model, plant, q_plant)
+                rnea(plant_model, plant, q_plant, v_plant, a_plant)
+            elif request == need_plant:  # between ticks: the plant alone
+                crba(plant_model, plant, q_plant)
+                rnea(plant_model, plant, q_plant, v_plant, a_plant)
+            elif request == need_tick:
                 assert on_tick is not None
-                state = work[W_TICK_STATE : W_TICK_STATE + 4].copy()
-                work[W_HELD], work[W_HELD + 1] = on_tick(float(work[W_TIME]), state)
-            else:
+                state = arrays.sample[COLUMN.pan : COLUMN.tilt_rate + 1].copy()
+                scratch[SLOT.held_pan], scratch[SLOT.held_tilt] = on_tick(
+                    float(scratch[SLOT.time]), state
+                )
+            elif request == Request.CHUNK_FULL:
                 kept.append(chunk.copy())
-        self._raise_on(status, work)
-        kept.append(chunk[: status[S_COUNT]].copy())
-        return FastSolution(np.concatenate(kept), int(status[S_EVALUATIONS]))
+        self._raise_on(arrays)
+        kept.append(chunk[: progress[PROGRESS.steps_in_chunk]].copy())
+        return FastSolution(np.concatenate(kept), int(progress[PROGRESS.evaluations]))
 
     def sample(
         self,
@@ -189,7 +176,7 @@ class FastLoop:
         times: np.ndarray,
         held: np.ndarray | None = None,
     ) -> np.ndarray:
-        """The loop at each time: shape (n, 21 + len(SampleColumns)).
+        """The loop at each time: one ``LoopSample`` row per time.
 
         Args:
             table: The run's constants.
@@ -202,37 +189,34 @@ class FastLoop:
         Raises:
             PanAxisCrossingError: If the target is on the pan axis at a time.
         """
-        io, status = self._space
-        rows = np.empty((times.shape[0], 21 + len(SampleColumns)))
+        arrays = self.arrays
+        rows = np.empty((times.shape[0], len(LoopSample._fields)))
         model, controller = self.model, self.controller
         plant_model, plant = self.plant_model, self.plant
-        qp, v, a, a0 = self.qp, self.v, self.a, self.a0
-        qpp, vp = self.qp_plant, self.v_plant
+        q, v, a = arrays.q, arrays.v, arrays.a
+        q_plant, v_plant, a_plant = arrays.q_plant, arrays.v_plant, arrays.a_plant
         rnea, crba = pin.rnea, pin.crba
         held_rows = np.zeros((0, 4)) if held is None else np.asarray(held, dtype=float)
+        ref = loop_ref(table, arrays)
         for _ in sample(
-            np.asarray(times, dtype=float),
-            solution.steps,
-            table,
-            io,
-            rows,
-            status,
-            held_rows,
+            np.asarray(times, dtype=float), solution.steps, ref, rows, held_rows
         ):
-            rnea(model, controller, qp, v, a)
-            crba(plant_model, plant, qpp)
-            rnea(plant_model, plant, qpp, vp, a0)
-        self._raise_on(status, io[9])
+            rnea(model, controller, q, v, a)
+            crba(plant_model, plant, q_plant)
+            rnea(plant_model, plant, q_plant, v_plant, a_plant)
+        self._raise_on(arrays)
         return rows
 
     @staticmethod
-    def _raise_on(status: np.ndarray, work: np.ndarray) -> None:
-        if status[S_ERROR] == 1:
-            raise PanAxisCrossingError(float(work[W_TIME]))
-        if status[S_ERROR] == 2:
-            raise RuntimeError(f"step size too small at t = {work[W_TIME]}")
-        if status[S_ERROR] == 3:
-            raise DivergedError(float(work[W_TIME]))
+    def _raise_on(arrays: LoopArrays) -> None:
+        time = float(arrays.scratch[SLOT.time])
+        status = arrays.progress[PROGRESS.status]
+        if status == Status.ON_PAN_AXIS:
+            raise PanAxisCrossingError(time)
+        if status == Status.STEP_TOO_SMALL:
+            raise RuntimeError(f"step size too small at t = {time}")
+        if status == Status.DIVERGED:
+            raise DivergedError(time)
 
 
 class DivergedError(Exception):

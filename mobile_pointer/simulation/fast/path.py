@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import math
 import time
-from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -27,18 +26,16 @@ from ...motion import (
     WaypointTarget,
     WheelDrive,
 )
-from ..closed_loop import HeldCommand, LoopSample, saturate
+from ..closed_loop import saturate_pair
 from ..conditions import Sensors
-from ..demands import peak_demands
+from ..parts import LoopParts
 from ..piecewise import unstable_loop
-from ..run import JointPair, PanAxisCrossingError, Sampled, uniform_times
-from .driver import DivergedError, FastLoop, SampleColumns
+from ..run import PanAxisCrossingError, uniform_times
+from ..samples import HeldCommand, Sampled, sampled_run
+from .driver import DivergedError, FastLoop
 from .tables import loop_table
 
-if TYPE_CHECKING:
-    from ..runner import PointingSimulation
-
-__all__ = ["require_covered", "run_fast"]
+__all__ = ["FastPath"]
 
 
 def _motion_covered(
@@ -53,93 +50,84 @@ def _motion_covered(
     return None
 
 
-def require_covered(simulation: PointingSimulation, schedule: GainSchedule) -> None:
-    """Refuse a scenario the fast path does not cover.
+class FastPath:
+    """The compiled loop (``simulation.method = "RK45-fast"``)."""
 
-    Raises:
-        ScenarioError: Naming ``simulation.method`` and what is missing.
-    """
-    sc = simulation.scenario
-    dynamics = simulation.controller_dynamics
-    continuous = sc.controller.rate == 0.0
-    # With controller ticks the controller runs in Python at each tick (any
-    # law, model, gains, sensors); continuously it is compiled.
-    checks = (
-        (
-            simulation.robot.closed_form_pointing,
-            f"{simulation.robot.name}'s head, a real head whose IK is Newton's "
-            "method on Pinocchio's kinematics",
-        ),
-        (
-            not continuous or sc.controller.law == "computed_torque",
-            f"controller.law = {sc.controller.law!r} with no controller.rate",
-        ),
-        (
-            not continuous or not schedule.time_varying,
-            "finite-horizon gains (riccati_finite) with no controller.rate",
-        ),
-        (
-            not continuous or isinstance(dynamics, PinocchioArmDynamics),
-            f"arm.controller_model = {sc.arm.controller_model!r} with no "
-            "controller.rate",
-        ),
-    )
-    missing = _motion_covered(simulation.platform, simulation.target)
-    for ok, what in checks:
-        if not ok:
-            missing = what
-            break
-    if missing is not None:
-        raise ScenarioError(
-            "simulation.method",
-            sc.simulation.method,
-            "'RK45', 'Radau' or 'LSODA' here: 'RK45-fast' covers the paper's "
-            "robot, with computed torque on a Pinocchio model and constant "
-            "gains, or with any law, model and gains at a controller rate",
-            f"it does not cover {missing}",
+    def require_covered(self, parts: LoopParts, schedule: GainSchedule) -> None:
+        """Refuse what the compiled loop does not cover (naming the key)."""
+        sc = parts.scenario
+        dynamics = parts.controller_dynamics
+        continuous = sc.controller.rate == 0.0
+        # With controller ticks the controller runs in Python at each tick
+        # (any law, model, gains, sensors); continuously it is compiled.
+        checks = (
+            (
+                parts.robot.closed_form_pointing,
+                f"{parts.robot.name}'s head, a real head whose IK is Newton's "
+                "method on Pinocchio's kinematics",
+            ),
+            (
+                not continuous or sc.controller.law == "computed_torque",
+                f"controller.law = {sc.controller.law!r} with no controller.rate",
+            ),
+            (
+                not continuous or not schedule.time_varying,
+                "finite-horizon gains (riccati_finite) with no controller.rate",
+            ),
+            (
+                not continuous or isinstance(dynamics, PinocchioArmDynamics),
+                f"arm.controller_model = {sc.arm.controller_model!r} with no "
+                "controller.rate",
+            ),
         )
+        missing = _motion_covered(parts.platform, parts.target)
+        for ok, what in checks:
+            if not ok:
+                missing = what
+                break
+        if missing is not None:
+            raise ScenarioError(
+                "simulation.method",
+                sc.simulation.method,
+                "'RK45', 'Radau' or 'LSODA' here: 'RK45-fast' covers the paper's "
+                "robot, with computed torque on a Pinocchio model and constant "
+                "gains, or with any law, model and gains at a controller rate",
+                f"it does not cover {missing}",
+            )
 
-
-def run_fast(
-    simulation: PointingSimulation, schedule: GainSchedule, times: np.ndarray
-) -> Sampled:
-    """Integrate and sample one run on the fast path (covered: see above).
-
-    Args:
-        simulation: The simulation.
-        schedule: Its constant gains.
-        times: Output times [s] (one more row is sampled at t_f).
-
-    Raises:
-        PanAxisCrossingError: If the target comes onto the pan axis.
-        UnstableLoopError: If the discrete loop diverges.
-    """
-    sc = simulation.scenario
-    robot = simulation.robot
-    table = loop_table(
-        simulation.platform,
-        simulation.target,
-        robot.parameters.pivot_height,
-        schedule.at(0.0),
-        simulation.limits,
-        simulation.torque_limits,
-        (
-            sc.disturbance.yaw_acceleration,
-            2.0 * math.pi * sc.disturbance.yaw_frequency,
-        ),
-    )
-    dynamics = simulation.controller_dynamics
-    plant_model = simulation.plant.model
-    loop = FastLoop(
-        dynamics.model if isinstance(dynamics, PinocchioArmDynamics) else plant_model,
-        plant_model,
-    )
-    y0 = np.array([*sc.arm.initial_position, *sc.arm.initial_velocity], dtype=float)
-    sample_times = np.append(times, sc.gains.horizon)
-    start = time.perf_counter()
-    if sc.controller.rate > 0.0:
-        ticks = uniform_times(sc.simulation.duration, sc.controller.rate)
-        tick = _Ticks(simulation, schedule)
+    def run(
+        self, parts: LoopParts, schedule: GainSchedule, times: np.ndarray
+    ) -> Sampled:
+        """The run, compiled (``IntegrationPath.run``)."""
+        sc = parts.scenario
+        robot = parts.robot
+        table = loop_table(
+            parts.platform,
+            parts.target,
+            robot.parameters.pivot_height,
+            schedule.at(0.0),
+            parts.limits,
+            parts.torque_limits,
+            (
+                sc.disturbance.yaw_acceleration,
+                2.0 * math.pi * sc.disturbance.yaw_frequency,
+            ),
+        )
+        dynamics = parts.controller_dynamics
+        plant_model = parts.plant.model
+        loop = FastLoop(
+            dynamics.model
+            if isinstance(dynamics, PinocchioArmDynamics)
+            else plant_model,
+            plant_model,
+        )
+        y0 = np.array([*sc.arm.initial_position, *sc.arm.initial_velocity], dtype=float)
+        sample_times = np.append(times, sc.gains.horizon)
+        ticks, tick = None, None
+        if sc.controller.rate > 0.0:
+            ticks = uniform_times(sc.simulation.duration, sc.controller.rate)
+            tick = _Ticks(parts, schedule)
+        start = time.perf_counter()
         try:
             solution = loop.integrate(
                 table,
@@ -150,43 +138,28 @@ def run_fast(
                 ticks,
                 tick,
             )
-        except PointingSingularityError as exc:
+        except PointingSingularityError as exc:  # raised at a tick
+            assert tick is not None
             raise PanAxisCrossingError(tick.last_time) from exc
         except DivergedError as exc:
+            assert tick is not None
             raise unstable_loop(
                 sc.controller.rate, exc.time, tick.controller.latency_ticks
             ) from None
         wall_time = time.perf_counter() - start
-        held = tick.held_at(ticks, sample_times)
-    else:
-        solution = loop.integrate(
-            table, sc.simulation.duration, y0, sc.simulation.rtol, sc.simulation.atol
-        )
-        wall_time = time.perf_counter() - start
         held = None
-    rows = loop.sample(table, solution, sample_times, held)
-    fields = (*LoopSample._fields, *SampleColumns)
-    columns = {field: rows[:-1, k] for k, field in enumerate(fields)}
-    columns["t"] = times
-    at_tf = dict(zip(fields, rows[-1].tolist(), strict=True))
-    demands = peak_demands(
-        columns["speed"],
-        columns["yaw_rate"],
-        columns["acceleration"],
-        columns["yaw_acceleration"],
-        robot.wheel_radius,
-        robot.track,
-        robot.wheel_speed_limit,
-    )
-    return Sampled(
-        columns,
-        JointPair(at_tf["pan_error"], at_tf["tilt_error"]),
-        solution.rhs_evaluations,
-        wall_time,
-        solution,
-        int(np.count_nonzero(columns["reached"] == 0.0)),
-        demands,
-    )
+        if tick is not None and ticks is not None:
+            held = tick.held_at(ticks, sample_times)
+        rows = loop.sample(table, solution, sample_times, held)
+        return sampled_run(
+            times,
+            rows[:-1],
+            rows[-1],
+            (robot.wheel_radius, robot.track, robot.wheel_speed_limit),
+            solution.rhs_evaluations,
+            wall_time,
+            solution,
+        )
 
 
 class _Ticks:
@@ -196,19 +169,15 @@ class _Ticks:
     reference path's own classes; the torque is held and saturated.
     """
 
-    def __init__(self, simulation: PointingSimulation, schedule: GainSchedule) -> None:
-        sc = simulation.scenario
-        law = controller_for_law(
-            sc.controller.law, simulation.controller_dynamics, schedule
-        )
+    def __init__(self, parts: LoopParts, schedule: GainSchedule) -> None:
+        sc = parts.scenario
+        law = controller_for_law(sc.controller.law, parts.controller_dynamics, schedule)
         latency = math.ceil(sc.controller.latency * sc.controller.rate - 1e-9)
-        self.controller = DiscreteController(
-            simulation.pointing, law, simulation.limits, latency
-        )
+        self.controller = DiscreteController(parts.pointing, law, parts.limits, latency)
         self.controller.reset()
         self.sensors = Sensors(sc.sensors)
-        self.platform = simulation.platform
-        self.torque_limits = simulation.torque_limits
+        self.platform = parts.platform
+        self.torque_limits = parts.torque_limits
         self.held: list[HeldCommand] = []
         self.last_time = 0.0
 
@@ -222,7 +191,7 @@ class _Ticks:
         )
         torque = command.tau_pan, command.tau_tilt
         if self.torque_limits is not None:
-            torque = saturate(*torque, self.torque_limits)
+            torque = saturate_pair(*torque, self.torque_limits)
         return torque
 
     def held_at(self, ticks: np.ndarray, times: np.ndarray) -> np.ndarray:

@@ -12,23 +12,11 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from .dp5 import S_ERROR
-from .kernels import (
-    W_ACC,
-    W_HEADING_OFFSET,
-    W_PAN_ERROR,
-    W_PLANT_HEADING,
-    W_REACHED,
-    W_REFERENCE,
-    W_TARGET,
-    W_TILT_ERROR,
-    W_X,
-    W_YAW_ACC,
-    W_YAW_RATE,
-    prepare,
-    solve_arm,
-    wrap,
-)
+from ...control.formulas import saturate
+from ...pointing.formulas import wrap_angle
+from ..samples import COLUMN
+from .kernels import prepare, solve_arm
+from .layout import PROGRESS, SLOT, Request, Status
 
 __all__ = ["dense", "sample"]
 
@@ -63,45 +51,41 @@ def dense(steps, times):
 
 
 @njit(cache=True)
-def sample(times, steps, table, io, rows, status, held):
+def sample(times, steps, ref, rows, held):
     """The loop at each output time, from the dense state (a generator).
 
-    Row columns: ``LoopSample``'s 21 fields, then pan, tilt, their rates,
-    the target's x, y, z, the reach flag, the platform's acceleration and
-    yaw acceleration. ``held`` (one row per time, or none for continuous
-    control): the commanded pan and tilt torques in force and the angles
-    measured at their tick, which replace the controller's.
+    Each row is a ``LoopSample`` (``COLUMN`` layout). ``held`` (one row per
+    time, or none for continuous control): the commanded pan and tilt
+    torques in force and the angles measured at their tick, which replace
+    the controller's.
     """
-    tau, mass, bias, work = io[6], io[7], io[8], io[9]
-    limits = table.torque_limits
+    arrays = ref.arrays
+    tau, mass, bias, scratch = arrays.tau, arrays.mass, arrays.bias, arrays.scratch
+    sampled = arrays.sample
+    limits = ref.table.torque_limits
     y = np.empty(4)
-    status[S_ERROR] = 0
+    arrays.progress[PROGRESS.status] = Status.OK.value
     for k in range(times.shape[0]):
         _dense_one(steps, times[k], y)
-        if not prepare(times[k], y, table, io):
-            status[S_ERROR] = 1
+        if not prepare(times[k], y, ref):
             return
-        yield 0
-        row = rows[k]
+        yield Request.NEED_LOOP.value
         if held.shape[0] > 0:
             command_pan, command_tilt = held[k, 0], held[k, 1]
-            row[17], row[18] = held[k, 2], held[k, 3]
-        else:
+            measured_pan, measured_tilt = held[k, 2], held[k, 3]
+        else:  # continuous control measures the true state
             command_pan, command_tilt = tau[3], tau[4]
-            row[17], row[18] = y[0], y[1]  # measured: the true state
-        applied_pan = min(max(command_pan, -limits[0]), limits[0])
-        applied_tilt = min(max(command_tilt, -limits[1]), limits[1])
+            measured_pan, measured_tilt = y[0], y[1]
+        applied_pan = saturate(command_pan, limits[0])
+        applied_tilt = saturate(command_tilt, limits[1])
         pan_acc, tilt_acc = solve_arm(applied_pan, applied_tilt, mass, bias)
-        row[0:5] = work[W_X : W_YAW_RATE + 1]  # x, y, heading, speed, yaw rate
-        row[2] = work[W_PLANT_HEADING]  # the plant's heading (disturbed)
-        row[5:11] = work[W_REFERENCE : W_REFERENCE + 6]
-        row[11], row[12] = command_pan, command_tilt
-        row[13], row[14] = work[W_PAN_ERROR], work[W_TILT_ERROR]
-        if work[W_HEADING_OFFSET] != 0.0:  # against the plant's heading
-            row[13] = wrap(work[W_PAN_ERROR] + work[W_HEADING_OFFSET])
-        row[15], row[16] = pan_acc, tilt_acc
-        row[19], row[20] = applied_pan, applied_tilt
-        row[21:25] = y
-        row[25:28] = work[W_TARGET : W_TARGET + 3]
-        row[28] = work[W_REACHED]
-        row[29], row[30] = work[W_ACC], work[W_YAW_ACC]
+        sampled[COLUMN.tau_pan], sampled[COLUMN.tau_tilt] = command_pan, command_tilt
+        offset = scratch[SLOT.heading_offset]
+        if offset != 0.0:  # the error against the plant's heading
+            sampled[COLUMN.pan_error] = wrap_angle(sampled[COLUMN.pan_error] + offset)
+        sampled[COLUMN.pan_acc], sampled[COLUMN.tilt_acc] = pan_acc, tilt_acc
+        sampled[COLUMN.pan_measured] = measured_pan
+        sampled[COLUMN.tilt_measured] = measured_tilt
+        sampled[COLUMN.tau_pan_applied] = applied_pan
+        sampled[COLUMN.tau_tilt_applied] = applied_tilt
+        rows[k] = sampled

@@ -25,6 +25,7 @@ from ...motion import (
     WaypointDrive,
     WaypointTarget,
     WheelDrive,
+    WheelSpeedProfile,
 )
 from ...motion.piecewise import PiecewiseCubic
 
@@ -37,6 +38,7 @@ __all__ = [
     "WAYPOINTS",
     "WHEELS",
     "LoopTable",
+    "example_table",
     "loop_table",
 ]
 
@@ -290,4 +292,16 @@ def loop_table(
         ),
         np.array(torque_limits or (np.inf, np.inf), dtype=float),
         np.array(disturbance, dtype=float),
+    )
+
+
+def example_table() -> LoopTable:
+    """A table of the smallest run: its numba type is every run's."""
+    drive = WheelDrive(WheelSpeedProfile([0.0], [0.0], [0.0]), 1.0, 1.0)
+    return loop_table(
+        PlatformTrajectory(drive),
+        FixedTarget([1.0, 0.0, 0.0]),
+        0.0,
+        GainValues(0.0, 0.0, 0.0, 0.0),
+        ArmRange(),
     )

@@ -3,9 +3,18 @@
 from __future__ import annotations
 
 import ast
+import importlib
 from pathlib import Path
 
-from mobile_pointer.simulation.fast import cache, dp5, kernels, motion, rows
+from mobile_pointer.simulation.fast import (
+    cache,
+    dp5,
+    jit,
+    kernels,
+    layout,
+    motion,
+    rows,
+)
 
 PACKAGE = Path(cache.__file__).resolve().parents[2]  # mobile_pointer/
 
@@ -35,11 +44,33 @@ def test_the_compiled_functions_cache_in_that_folder():
         assert Path(function._cache._cache_path).is_relative_to(folder)
 
 
+def _defining_file(module_path: Path, name: str) -> Path:
+    """The file that defines ``name`` imported from a module or a package.
+
+    A package's ``__init__`` re-exports: follow its ``from .x import name``
+    to the module that assigns or defines it.
+    """
+    if module_path.name != "__init__.py":
+        return module_path
+    tree = ast.parse(module_path.read_text())
+    for node in tree.body:
+        if isinstance(node, ast.ImportFrom) and node.level == 1:
+            if name in {alias.name for alias in node.names}:
+                target = module_path.parent.joinpath(*(node.module or "").split("."))
+                found = target.with_suffix(".py")
+                if not found.exists():
+                    found = target / "__init__.py"
+                return _defining_file(found, name)
+    return module_path
+
+
 def test_every_file_the_compiled_modules_import_from_is_hashed():
-    """A constant taken from another module is frozen into the compiled
-    code: that module's source must be part of the folder's name."""
+    """A function or constant taken from another module is compiled or frozen
+    into the compiled code: that module's source must be part of the folder's
+    name, re-exports followed to where the name is defined."""
     hashed = {Path(p).resolve() for p in cache.SOURCES}
-    for module in (kernels, motion, dp5, rows):
+    checked = 0
+    for module in (kernels, motion, dp5, rows, layout, jit):
         tree = ast.parse(Path(module.__file__).read_text())
         for node in ast.walk(tree):
             if isinstance(node, ast.ImportFrom) and node.level > 0:
@@ -50,6 +81,25 @@ def test_every_file_the_compiled_modules_import_from_is_hashed():
                 candidates = [target.with_suffix(".py"), target / "__init__.py"]
                 found = [c for c in candidates if c.exists()]
                 assert found, (module.__name__, node.module)
-                if found[0].name == "__init__.py":  # a package: its defining module
-                    continue
-                assert found[0] in hashed, (module.__name__, found[0])
+                for alias in node.names:
+                    defining = _defining_file(found[0], alias.name)
+                    if defining.name == "__init__.py":
+                        continue  # a module imported whole, e.g. `formulas`
+                    assert defining in hashed, (module.__name__, alias.name)
+                    checked += 1
+    assert checked > 30
+    for formulas in jit.FORMULAS:
+        assert Path(formulas.__file__).resolve() in hashed, formulas.__name__
+
+
+def test_every_module_with_compiled_functions_is_hashed():
+    from numba.core.registry import CPUDispatcher
+
+    from mobile_pointer.simulation import fast
+
+    hashed = {Path(p).resolve() for p in cache.SOURCES}
+    for path in Path(fast.__file__).parent.glob("*.py"):
+        module = importlib.import_module(f"mobile_pointer.simulation.fast.{path.stem}")
+        compiled = [v for v in vars(module).values() if isinstance(v, CPUDispatcher)]
+        if any(f.py_func.__module__ == module.__name__ for f in compiled):
+            assert path.resolve() in hashed, path.name

@@ -3,6 +3,7 @@ platform motion, targets, pointing IK with its clamp, the plant's solve."""
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import numpy as np
@@ -18,7 +19,9 @@ from mobile_pointer.motion import (
     WaypointTarget,
 )
 from mobile_pointer.pointing import PointingIK
+from mobile_pointer.simulation import COLUMN
 from mobile_pointer.simulation.fast import FastLoop, kernels, motion
+from mobile_pointer.simulation.fast.layout import LoopArrays, loop_ref
 from mobile_pointer.simulation.fast.tables import (
     loop_table,
     platform_table,
@@ -37,9 +40,10 @@ TARGETS = {
 }
 
 
-def _io():
-    """The compiled loop's in-out arrays, as the driver lays them out."""
-    return FastLoop(mp.load_robot().model)._space.io
+def _ref(table):
+    """The compiled loop's arrays, as the driver lays them out, and a table."""
+    arrays = FastLoop(mp.load_robot().model).arrays
+    return arrays, loop_ref(table, arrays)
 
 
 def _times(rng, count=400, knots=(0.0, 2.0, 3.0, 4.0, 5.5, 6.5, 8.0, 9.0)):
@@ -81,10 +85,9 @@ def test_the_platform_is_the_trajectory_s_own(robot, name):
 def test_each_target_is_the_trajectory_s_own(kind):
     target = TARGETS[kind]
     table = target_table(target)
-    out = np.empty(9)
     for t in _times(np.random.default_rng(2)):
-        motion.target_state(float(t), table, out)
-        np.testing.assert_allclose(out, target.at(float(t)), rtol=1e-14, atol=1e-14)
+        got = motion.target_state(float(t), table)
+        np.testing.assert_allclose(got, target.at(float(t)), rtol=1e-14, atol=1e-14)
 
 
 @pytest.mark.parametrize("kind", sorted(TARGETS))
@@ -97,22 +100,27 @@ def test_the_reference_and_the_command_are_the_ik_s_and_eq_20_s(robot, kind):
     gains = GainValues(58.9, 15.4, 39.4, 12.5)
     table = loop_table(platform, target, 0.5, gains, limits)
     ik = PointingIK(target, 0.5)
-    io = _io()
-    qp, v, a, qpp, vp, a0, _, _, _, work, _ = io
+    arrays, ref = _ref(table)
+    qp, v, a, qpp, vp, a0, sample = (*arrays[:6], arrays.sample)
     rng = np.random.default_rng(3)
     clamped = 0
+    r = COLUMN.pan_des
     for t in _times(rng, 200):
         y = rng.uniform([-3, -1, -2, -2], [3, 1, 2, 2])
-        assert kernels.prepare(float(t), y, table, io)
+        assert kernels.prepare(float(t), y, ref)
         p = platform.state(float(t))
         raw = ik.reference(p)
         reference = clamp_reference(raw, limits)
         clamped += reference != raw
-        r = kernels.W_REFERENCE
-        np.testing.assert_allclose(work[r : r + 6], reference, rtol=1e-13, atol=1e-13)
-        assert work[kernels.W_REACHED] == float(limits.reaches(raw))
+        np.testing.assert_allclose(sample[r : r + 6], reference, rtol=1e-13, atol=1e-13)
+        assert sample[COLUMN.reached] == float(limits.reaches(raw))
         pan_error = mp.wrap_angle(y[0] - reference.pan)
-        assert work[kernels.W_PAN_ERROR] == pytest.approx(pan_error, abs=1e-15)
+        assert sample[COLUMN.pan_error] == pytest.approx(pan_error, abs=1e-15)
+        np.testing.assert_allclose(
+            sample[COLUMN.target_x : COLUMN.target_z + 1],
+            target.at(float(t))[:3],
+            rtol=1e-14,
+        )
         pan_cmd = (
             reference.pan_acc
             - gains.kv_pan * (y[2] - reference.pan_rate)
@@ -139,7 +147,7 @@ def test_the_target_on_the_pan_axis_is_refused(robot):
         GainValues(1, 1, 1, 1),
         ArmRange(),
     )
-    assert not kernels.prepare(0.0, np.zeros(4), table, _io())
+    assert not kernels.prepare(0.0, np.zeros(4), _ref(table)[1])
     with pytest.raises(mp.PointingSingularityError):
         PointingIK([0.0, 0.0, 3.0], 0.5).reference(platform.state(0.0))
 
@@ -162,28 +170,46 @@ def test_one_rnea_is_the_computed_torque_and_the_plant_inverts_it(robot):
         bias = pin.rnea(model, data, qp, v, a0).copy()
         expected = mass[3:, 3:] @ a[3:] + bias[3:]
         np.testing.assert_allclose(tau[3:], expected, rtol=1e-12, atol=1e-12)
+        arrays = _arrays(tau, mass, bias)
         unlimited = np.array([np.inf, np.inf])
-        got = kernels.arm_acceleration(tau, mass, bias, unlimited)
+        got = kernels.arm_acceleration(arrays, unlimited)
         np.testing.assert_allclose(got[:2], a[3:], rtol=1e-10, atol=1e-10)
         assert got[2:] == (tau[3], tau[4])
         # Saturated: the applied torque is clipped, the solve uses it.
         limits = np.abs(tau[3:]) / 2.0
-        pan_acc, tilt_acc, pan_tau, tilt_tau = kernels.arm_acceleration(
-            tau, mass, bias, limits
-        )
+        pan_acc, tilt_acc, pan_tau, tilt_tau = kernels.arm_acceleration(arrays, limits)
         assert (pan_tau, tilt_tau) == tuple(np.sign(tau[3:]) * limits)
         expected = np.linalg.solve(mass[3:, 3:], [pan_tau, tilt_tau] - bias[3:])
         np.testing.assert_allclose((pan_acc, tilt_acc), expected, rtol=1e-10)
 
 
-def test_wrap_is_wrap_angle_bit_for_bit():
+def _arrays(tau, mass, bias):
+    """The loop's arrays with Pinocchio's outputs set to these."""
+    vector = np.zeros(5)
+    progress = np.zeros(3, dtype=np.int64)
+    return LoopArrays(
+        *(vector,) * 6, tau, np.asfortranarray(mass), bias, vector, vector, progress
+    )
+
+
+def test_the_compiled_wrap_is_the_ieee_remainder_bit_for_bit():
+    """``wrap_angle`` (fmod and one exact step), compiled and in Python,
+    against an independent definition: math.remainder, -pi taken as pi."""
+    from numba import njit
+
+    from mobile_pointer.pointing.formulas import wrap_angle
+
+    compiled = njit(wrap_angle)
     rng = np.random.default_rng(5)
     angles = np.concatenate(
         [
             rng.uniform(-10.0, 10.0, 2000),
             rng.uniform(-1e6, 1e6, 2000),
-            [np.pi, -np.pi, 3 * np.pi, -3 * np.pi, 2 * np.pi, 0.0, -0.0],
+            [np.pi, -np.pi, 3 * np.pi, -3 * np.pi, 2 * np.pi, 0.0, -0.0, 1e-300],
+            [np.nextafter(np.pi, 0.0), np.nextafter(-np.pi, 0.0)],
         ]
     )
-    for angle in angles:
-        assert kernels.wrap(float(angle)) == mp.wrap_angle(float(angle)), angle
+    for angle in angles.tolist():
+        remainder = math.remainder(angle, math.tau)
+        expected = math.pi if remainder == -math.pi else remainder
+        assert compiled(angle) == wrap_angle(angle) == expected, angle
