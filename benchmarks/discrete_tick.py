@@ -15,7 +15,8 @@ from mobile_pointer.control import (
     DiscreteController,
     controller_for_law,
 )
-from mobile_pointer.simulation import PointingSimulation, design_gains
+from mobile_pointer.scenario import design_gains
+from mobile_pointer.simulation import PointingSimulation
 
 
 def tick_us(law_name: str = "computed_torque", number: int = 20000) -> float:

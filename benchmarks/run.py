@@ -27,12 +27,8 @@ from scipy.integrate import solve_ivp
 import mobile_pointer as mp
 from mobile_pointer.control import ComputedTorqueController
 from mobile_pointer.robot import to_pinocchio
-from mobile_pointer.simulation import (
-    ClosedLoop,
-    PointingSimulation,
-    design_gains,
-    resolve_scenario,
-)
+from mobile_pointer.scenario import design_gains, resolve_scenario
+from mobile_pointer.simulation import ClosedLoop, PointingSimulation
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -141,9 +137,9 @@ import json, sys, time, tempfile
 from pathlib import Path
 t0 = time.perf_counter()
 import mobile_pointer as mp
-from mobile_pointer.simulation import load_scenario
+from mobile_pointer.scenario import load_scenario
 from mobile_pointer.simulation import PointingSimulation
-from mobile_pointer.simulation import summary_document, write_results
+from mobile_pointer.results import summary_document, write_results
 t1 = time.perf_counter()
 from mobile_pointer.views import save_figures
 from mobile_pointer.views import write_recording

@@ -11,7 +11,8 @@ import sys
 from pathlib import Path
 
 import mobile_pointer as mp
-from mobile_pointer.simulation import PointingSimulation, gain_report, load_scenario
+from mobile_pointer.scenario import gain_report, load_scenario
+from mobile_pointer.simulation import PointingSimulation
 from mobile_pointer.views import save_figures
 
 
@@ -23,8 +24,9 @@ def main() -> None:
     for joint in ("pan", "tilt"):
         for gain in ("kp", "kv"):
             print(
-                f"  {joint:4s} {gain}: optimal {report['optimal'][joint][gain]:.10g}"
-                f"   Riccati {report['riccati'][joint][gain]:.10g}"
+                f"  {joint:4s} {gain}: optimal "
+                f"{getattr(getattr(report.optimal, joint), gain):.10g}"
+                f"   Riccati {getattr(getattr(report.riccati, joint), gain):.10g}"
             )
 
     simulation = PointingSimulation(mp.load_robot(), scenario)

@@ -38,7 +38,7 @@ def late_error(r: mp.Run | None) -> float:
     """Largest |error| after t_f over both joints [rad] (inf if unstable)."""
     if r is None:
         return math.inf
-    return max(r.summary()["max_abs_error_after_tf"].values())
+    return max(mp.summarize(r).max_abs_error_after_tf)
 
 
 def steady_error(r: mp.Run | None) -> float:
@@ -51,11 +51,11 @@ def steady_error(r: mp.Run | None) -> float:
 
 def late_pan(r: mp.Run | None) -> float:
     """Largest |pan error| after t_f [rad]."""
-    return math.inf if r is None else r.summary()["max_abs_error_after_tf"]["pan"]
+    return math.inf if r is None else mp.summarize(r).max_abs_error_after_tf.pan
 
 
 def holds(r: mp.Run | None) -> bool:
-    return r is not None and bool(r.summary()["tolerance_met"])
+    return r is not None and mp.summarize(r).tolerance_met
 
 
 def torque_limits() -> None:
@@ -68,11 +68,11 @@ def torque_limits() -> None:
     for gains in ("optimal", "riccati"):
         r = run(gains, actuators={"limits": "urdf"})
         assert r is not None  # continuous control
-        s = r.summary()
-        saturated = max(s["saturated_fraction"].values()) * r.columns["t"][-1]
+        s = mp.summarize(r)
+        saturated = max(s.saturated_fraction) * r.columns["t"][-1]
         print(
-            f"| {gains} | {s['peak_torque']['pan']:.2f} | {saturated:.3f} | "
-            f"{s['error_at_tf']['pan']:.4g} | {s['tolerance_met_at_tf']} |"
+            f"| {gains} | {s.peak_torque.pan:.2f} | {saturated:.3f} | "
+            f"{s.error_at_tf.pan:.4g} | {s.tolerance_met_at_tf} |"
         )
 
 

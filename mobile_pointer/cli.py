@@ -16,7 +16,7 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
-from .cli_parser import ROBOTS, build_parser
+from .cli_parser import build_parser
 from .errors import (
     MAX_VALUE_TEXT,
     InvalidInputError,
@@ -24,7 +24,6 @@ from .errors import (
     OutputFolderError,
     ScenarioFileError,
 )
-from .reports import gains_text, simulate_text
 
 __all__ = ["main"]
 
@@ -50,7 +49,7 @@ def _cmd_check(args: argparse.Namespace) -> int:
 
 
 def _scenario(args: argparse.Namespace, override_gains: bool = True) -> Any:
-    from .simulation import load_scenario, resolve_scenario
+    from .scenario import load_scenario, resolve_scenario
 
     scenario = load_scenario(args.config)
     if override_gains and getattr(args, "gains", None):
@@ -63,26 +62,24 @@ def _scenario(args: argparse.Namespace, override_gains: bool = True) -> Any:
 def _robot(args: argparse.Namespace, scenario: Any) -> Any:
     """``--robot``, else ``--urdf``, else the scenario's ``robot.config``."""
     from .robot import load_robot
+    from .scenario import robot_for
 
     choice = getattr(args, "robot", None) or getattr(args, "urdf", None)
     if choice is None:
-        config = scenario.robot.config
-        choice = (
-            config
-            if config in ROBOTS or Path(config).is_absolute()
-            else (str(scenario.base_dir / config))
-        )
+        return robot_for(scenario)
     return load_robot(choice)
 
 
 def _cmd_simulate(args: argparse.Namespace) -> int:
-    from .simulation import (
-        PointingSimulation,
+    from .results import (
         check_output_folder,
-        require_output_limits,
+        simulate_text,
+        summarize,
         summary_document,
         write_results,
     )
+    from .scenario import require_output_limits
+    from .simulation import PointingSimulation
     from .views import save_figures
 
     out = Path(args.out)
@@ -96,9 +93,10 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
     for name in scenario.gain_sets():
         LOG.info("simulating with the %s gains ...", name)
         runs[name] = simulation.run(name)
-    document = summary_document(scenario.as_dict(), runs)
-    for run in document["runs"].values():
-        for warning in run["warnings"]:
+    summaries = {name: summarize(run) for name, run in runs.items()}
+    document = summary_document(scenario.as_dict(), summaries)
+    for summary in summaries.values():
+        for warning in summary.warnings:
             LOG.warning("warning: %s", warning)
     target = scenario.target.position
     shown = runs.get(scenario.animation.gains)
@@ -125,12 +123,13 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
     written = write_results(out, document, runs, writers)
     for path in written:
         print(f"wrote {path}", file=sys.stderr)
-    _emit(document, args.json, lambda: simulate_text(document, out))
+    _emit(document, args.json, lambda: simulate_text(summaries, out))
     return EXIT_OK
 
 
 def _cmd_view(args: argparse.Namespace) -> int:
-    from .simulation import PointingSimulation, require_output_limits
+    from .scenario import require_output_limits
+    from .simulation import PointingSimulation
     from .views.live import live_view
 
     scenario = _scenario(args, override_gains=False)
@@ -149,12 +148,12 @@ def _cmd_view(args: argparse.Namespace) -> int:
 
 
 def _cmd_gains(args: argparse.Namespace) -> int:
-    from .simulation import gain_report
+    from .results import gains_text
+    from .scenario import gain_report
 
     scenario = _scenario(args)
-    report = gain_report(scenario)
-    report["assumptions"]["robot"] = _robot(args, scenario).name
-    _emit(report, args.json, lambda: gains_text(report))
+    report = gain_report(scenario, _robot(args, scenario).name)
+    _emit(report.to_json(), args.json, lambda: gains_text(report))
     return EXIT_OK
 
 

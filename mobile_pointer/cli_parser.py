@@ -7,12 +7,10 @@ from collections.abc import Callable
 
 from . import __version__
 
-__all__ = ["ROBOTS", "ROBOT_HELP", "build_parser", "integer"]
+__all__ = ["ROBOT_HELP", "build_parser", "integer"]
 
 #: A sub-command's handler: parsed arguments in, exit code out.
 Handler = Callable[[argparse.Namespace], int]
-#: Robots known by name; any other ``--robot`` is a config TOML file.
-ROBOTS = ("paper", "tiago", "pr2")
 ROBOT_HELP = (
     "paper|tiago|pr2|FILE.toml: the robot (default: the scenario's robot.config, "
     "'paper')"
@@ -49,7 +47,7 @@ def build_parser(handlers: dict[str, Handler]) -> argparse.ArgumentParser:
     )
     sub = parser.add_subparsers(dest="command", required=True)
 
-    from .simulation import GAIN_CHOICES
+    from .scenario import GAIN_CHOICES
 
     simulate = sub.add_parser(
         "simulate",

@@ -20,6 +20,8 @@ __all__ = [
     "RobotDescriptionError",
     "ScenarioError",
     "ScenarioFileError",
+    "SweepFileError",
+    "UnstableLoopError",
     "abbreviate",
     "require_finite",
     "require_positive",
@@ -89,6 +91,14 @@ class ScenarioFileError(ScenarioError):
 
     The command line reports it under the option that named the file.
     """
+
+
+class SweepFileError(ScenarioError):
+    """A sweep file holds an unknown key or a bad value (the key is named)."""
+
+
+class UnstableLoopError(ScenarioError):
+    """The controller's rate and latency make the closed loop unstable."""
 
 
 class OutputFolderError(InvalidInputError):

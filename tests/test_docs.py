@@ -19,7 +19,7 @@ from mobile_pointer.control.optimal import (
 )
 from mobile_pointer.control.riccati import riccati_gains
 from mobile_pointer.paper.check import cross_check
-from mobile_pointer.simulation.results import write_csv
+from mobile_pointer.results.files import write_csv
 
 ROOT = Path(__file__).resolve().parents[1]
 DOCS = [
@@ -230,5 +230,5 @@ def test_readme_layout_names_every_subpackage():
     named = set(re.findall(r"^\| `(\w+)/` \|", layout, re.M))
     packages = {p.parent.name for p in (ROOT / "mobile_pointer").glob("*/__init__.py")}
     assert named == packages
-    for top in ("cli.py", "reports.py", "errors.py"):
+    for top in ("cli.py", "errors.py", "values.py", "keys.py", "files.py"):
         assert f"`{top}`" in layout and (ROOT / "mobile_pointer" / top).exists()

@@ -200,7 +200,9 @@ def test_drone_example_as_the_readme_tells_it():
         assert number, phrase
         assert _close(number.group(1), value), (phrase, value)
     assert _close(re.search(rf"({NUMBER}) rad \(75", text).group(1), pan_max)
-    assert math.isclose(run.summary()["unreachable_time"], either.sum() * step)
+    assert math.isclose(
+        mp.summarize(run).to_json()["unreachable_time"], either.sum() * step
+    )
 
 
 def _section(title: str) -> str:
@@ -208,7 +210,7 @@ def _section(title: str) -> str:
 
 
 def test_readme_scenarios_name_every_section_and_kind():
-    from mobile_pointer.simulation.motion_schema import PLATFORM_KINDS, TARGET_KINDS
+    from mobile_pointer.scenario.motion import PLATFORM_KINDS, TARGET_KINDS
 
     paper = tomllib.loads((ROOT / "examples" / "paper.toml").read_text())
     table = _section("## Scenarios")
@@ -228,7 +230,7 @@ def test_readme_names_every_summary_key_csv_column_and_flag(robot):
     from mobile_pointer.simulation import CSV_COLUMNS
 
     scenario = mp.load_scenario({"simulation": {"duration": 1.5}})
-    summary = mp.simulate(robot, scenario, gains="optimal").summary()
+    summary = mp.summarize(mp.simulate(robot, scenario, gains="optimal")).to_json()
     keys = set(summary) - {"gains"} | set(summary["platform"])
     outputs = _section("## Command line")
     for key in sorted(keys | set(CSV_COLUMNS)):

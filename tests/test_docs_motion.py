@@ -12,7 +12,7 @@ import pytest
 import mobile_pointer as mp
 from mobile_pointer.errors import InvalidInputError
 from mobile_pointer.motion import RecordedDrive
-from mobile_pointer.simulation.motion_schema import PLATFORM_KINDS, TARGET_KINDS
+from mobile_pointer.scenario.motion import PLATFORM_KINDS, TARGET_KINDS
 
 if sys.version_info >= (3, 11):
     import tomllib

@@ -24,7 +24,7 @@ def test_robustness_studies_quick(tmp_path):
     )
     assert result.returncode == 0, result.stderr
     out = result.stdout
-    effort = load_robot().arm_limits["pan"].effort
+    effort = load_robot().arm_limits.pan.effort
     peaks = dict(re.findall(r"^\| (optimal|riccati) \| (\S+) \|", out, re.M))
     assert float(peaks["optimal"]) < effort < float(peaks["riccati"])
     ratio = float(re.search(r"estimate.*ratio (\S+)\)", out).group(1))

@@ -8,7 +8,7 @@
 
 from __future__ import annotations
 
-from typing import NamedTuple
+from typing import Literal, NamedTuple, get_args
 
 import numpy as np
 
@@ -24,17 +24,20 @@ __all__ = [
     "ArmCommand",
     "ComputedTorqueController",
     "GainSchedule",
+    "GainSet",
     "GainValues",
     "design_joint_gains",
 ]
 
-#: Gain sets a run can use: the paper's optimum, and the Riccati gains for an
-#: infinite and a finite horizon.
-GAIN_SETS = ("optimal", "riccati", "riccati_finite")
+#: A gain set: the paper's optimum, or the Riccati gains for an infinite or a
+#: finite horizon.
+GainSet = Literal["optimal", "riccati", "riccati_finite"]
+#: Gain sets a run can use.
+GAIN_SETS: tuple[GainSet, ...] = get_args(GainSet)
 
 
 def design_joint_gains(
-    name: str, weights: GainWeights, horizon: float, e0: float, de0: float
+    name: GainSet, weights: GainWeights, horizon: float, e0: float, de0: float
 ) -> PDGains | FiniteHorizonGains:
     """One joint's gains of the set ``name``.
 

@@ -15,11 +15,12 @@
 from __future__ import annotations
 
 import math
-from typing import NamedTuple
+from typing import Literal, NamedTuple, get_args
 
 import numpy as np
 
 from ..dynamics import ArmDynamics
+from ..errors import InvalidInputError
 from ..pointing import PointingReference, wrap_angle
 from .controller import ComputedTorqueController, GainSchedule, GainValues
 from .formulas import clamp_joint, commanded_acceleration
@@ -28,13 +29,16 @@ __all__ = [
     "CONTROL_LAWS",
     "ArmController",
     "ArmRange",
+    "ControlLaw",
     "SimplifiedLawController",
     "clamp_reference",
     "controller_for_law",
 ]
 
-#: Values of the scenario's ``controller.law``.
-CONTROL_LAWS = ("computed_torque", "computed_torque_fixed_platform", "pd_gravity")
+#: A control law (the scenario's ``controller.law``).
+ControlLaw = Literal["computed_torque", "computed_torque_fixed_platform", "pd_gravity"]
+#: Values of ``controller.law``.
+CONTROL_LAWS: tuple[ControlLaw, ...] = get_args(ControlLaw)
 
 
 class SimplifiedLawController(ComputedTorqueController):
@@ -49,7 +53,9 @@ class SimplifiedLawController(ComputedTorqueController):
         law: One of ``CONTROL_LAWS[1:]``.
     """
 
-    def __init__(self, dynamics: ArmDynamics, schedule: GainSchedule, law: str) -> None:
+    def __init__(
+        self, dynamics: ArmDynamics, schedule: GainSchedule, law: ControlLaw
+    ) -> None:
         super().__init__(dynamics, schedule)
         self.law = law
         self._fixed = law == "computed_torque_fixed_platform"
@@ -89,12 +95,18 @@ ArmController = ComputedTorqueController | SimplifiedLawController
 
 
 def controller_for_law(
-    law: str, dynamics: ArmDynamics, schedule: GainSchedule
+    law: ControlLaw, dynamics: ArmDynamics, schedule: GainSchedule
 ) -> ArmController:
-    """The controller of a law (one of ``CONTROL_LAWS``)."""
+    """The controller of a law.
+
+    Raises:
+        InvalidInputError: For a law that is not one of ``CONTROL_LAWS``.
+    """
     if law == "computed_torque":
         return ComputedTorqueController(dynamics, schedule)
-    return SimplifiedLawController(dynamics, schedule, law)
+    if law in CONTROL_LAWS:
+        return SimplifiedLawController(dynamics, schedule, law)
+    raise InvalidInputError("law", law, f"one of {list(CONTROL_LAWS)}")
 
 
 class ArmRange(NamedTuple):

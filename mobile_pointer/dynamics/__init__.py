@@ -4,6 +4,7 @@ from .arm import (
     DYNAMICS_METHODS,
     AnalyticArmDynamics,
     ArmDynamics,
+    DynamicsMethod,
     PinocchioArmDynamics,
     arm_dynamics,
 )
@@ -18,6 +19,7 @@ __all__ = [
     "ArmDynamics",
     "ArmMatrices",
     "ArmTerms",
+    "DynamicsMethod",
     "PinocchioArmDynamics",
     "PlatformReactions",
     "PrescribedPlatformPlant",

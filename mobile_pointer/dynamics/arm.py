@@ -8,25 +8,31 @@ that never slides sideways). The formulas: ``docs/derivations.md``.
 
 from __future__ import annotations
 
+from typing import Literal, get_args
+
 import numpy as np
 import pinocchio as pin
 
 from ..errors import InvalidInputError
 from ..motion import path_state_from_world
-from ..robot import Configuration, Robot, to_pinocchio
+from ..robot import Configuration, PaperRobot, Robot, to_pinocchio
 from .terms import ArmMatrices, _make_matrices, hand_derived_terms
 
 __all__ = [
     "DYNAMICS_METHODS",
     "AnalyticArmDynamics",
     "ArmDynamics",
+    "DynamicsMethod",
     "PinocchioArmDynamics",
     "arm_dynamics",
 ]
 
+#: How the arm's M_M and h_M are computed: Pinocchio's CRBA and RNEA, or the
+#: hand-derived Eqs. 16-17.
+DynamicsMethod = Literal["pinocchio", "analytic"]
 #: Names accepted by :func:`arm_dynamics` (and the scenario's
 #: ``arm.controller_model``).
-DYNAMICS_METHODS = ("pinocchio", "analytic")
+DYNAMICS_METHODS: tuple[DynamicsMethod, ...] = get_args(DynamicsMethod)
 
 
 class PinocchioArmDynamics:
@@ -94,6 +100,8 @@ class AnalyticArmDynamics:
 
     def __init__(self, robot: Robot) -> None:
         robot.require_hand_model()
+        if not isinstance(robot, PaperRobot):  # pragma: no cover - checked above
+            raise TypeError("the hand-derived model is the paper robot's")
         self.params = robot.parameters
 
     def __call__(
@@ -112,7 +120,7 @@ class AnalyticArmDynamics:
 ArmDynamics = PinocchioArmDynamics | AnalyticArmDynamics
 
 
-def arm_dynamics(robot: Robot, method: str = "pinocchio") -> ArmDynamics:
+def arm_dynamics(robot: Robot, method: DynamicsMethod = "pinocchio") -> ArmDynamics:
     """A model of the arm's dynamics with the platform prescribed (Eq. 14).
 
     Args:

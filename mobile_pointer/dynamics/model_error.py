@@ -17,6 +17,7 @@ def scaled_arm_model(
     model: pin.Model,
     mass_scale: Sequence[float],
     inertia_scale: Sequence[float],
+    joints: Sequence[str] = ("pan", "tilt"),
 ) -> pin.Model:
     """A copy with the pan and tilt links' masses and inertias scaled.
 
@@ -25,15 +26,17 @@ def scaled_arm_model(
     mass.
 
     Args:
-        model: The robot's model (joints named ``"pan"`` and ``"tilt"``).
+        model: The robot's model.
         mass_scale: Pan and tilt mass factors.
         inertia_scale: Pan and tilt rotational-inertia factors.
+        joints: The pan and tilt joints' names in the model
+            (``robot.arm_joints``).
 
     Returns:
         The scaled copy.
     """
     scaled = pin.Model(model)
-    for k, joint in enumerate(("pan", "tilt")):
+    for k, joint in enumerate(joints):
         jid = scaled.getJointId(joint)
         body = scaled.inertias[jid]
         scaled.inertias[jid] = pin.Inertia(
@@ -44,20 +47,30 @@ def scaled_arm_model(
     return scaled
 
 
-def with_payload(model: pin.Model, mass: float, distance: float) -> pin.Model:
-    """A copy with a point mass on the arm (the tilt link).
+def with_payload(
+    model: pin.Model,
+    mass: float,
+    distance: float,
+    tilt_joint: str = "tilt",
+    direction: Sequence[float] | np.ndarray = (1.0, 0.0, 0.0),
+) -> pin.Model:
+    """A copy with a point mass on the arm (the tilt joint's body).
 
     Args:
         model: The robot's model.
         mass: Payload [kg] (0 returns an unchanged copy).
-        distance: From the tilt axis along the arm (the tilt frame's x) [m].
+        distance: From the tilt joint's origin along ``direction`` [m].
+        tilt_joint: The tilt joint's name in the model.
+        direction: Unit vector in the tilt joint's frame: the pointing axis
+            (the paper robot's arm is the tilt frame's x).
 
     Returns:
         The copy.
     """
     loaded = pin.Model(model)
     if mass > 0.0:
-        jid = loaded.getJointId("tilt")
-        point = pin.Inertia(mass, np.array([distance, 0.0, 0.0]), np.zeros((3, 3)))
+        jid = loaded.getJointId(tilt_joint)
+        lever = distance * np.asarray(direction, dtype=float)
+        point = pin.Inertia(mass, lever, np.zeros((3, 3)))
         loaded.inertias[jid] = loaded.inertias[jid] + point
     return loaded

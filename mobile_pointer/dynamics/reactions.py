@@ -78,16 +78,15 @@ def platform_reactions(
     c, s = math.cos(q[2]), math.sin(q[2])
     traction = tau[0] * c + tau[1] * s
     lateral = -tau[0] * s + tau[1] * c
-    params = robot.parameters
     # Right wheel at -b/2, left at +b/2: F_r + F_l = traction,
     # (F_r - F_l) b / 2 = yaw torque.
-    right = 0.5 * traction + tau[2] / params.track
-    left = 0.5 * traction - tau[2] / params.track
+    right = 0.5 * traction + tau[2] / robot.track
+    left = 0.5 * traction - tau[2] / robot.track
     return PlatformReactions(
         traction_force=float(traction),
         lateral_force=float(lateral),
         yaw_torque=float(tau[2]),
-        right_wheel_torque=float(right * params.wheel_radius),
-        left_wheel_torque=float(left * params.wheel_radius),
+        right_wheel_torque=float(right * robot.wheel_radius),
+        left_wheel_torque=float(left * robot.wheel_radius),
         world_force=(float(tau[0]), float(tau[1])),
     )

@@ -16,7 +16,7 @@ import numpy as np
 from ..dynamics import arm_dynamics, hand_derived_terms
 from ..errors import InvalidInputError
 from ..motion import PathState, world_state_from_path
-from ..robot import Robot
+from ..robot import PaperRobot, Robot
 from .printed import printed_arm_terms
 
 __all__ = [
@@ -70,7 +70,9 @@ def _sample(rng: np.random.Generator) -> tuple[PathState, float]:
     return state, rng.uniform(-r["pan_acceleration"], r["pan_acceleration"])
 
 
-def _term_errors(robot: Robot, state: PathState, pan_acc: float) -> dict[str, float]:
+def _term_errors(
+    robot: PaperRobot, state: PathState, pan_acc: float
+) -> dict[str, float]:
     """Printed minus correct, entry by entry and term by term."""
     params = robot.parameters
     correct = hand_derived_terms(params, state)
@@ -98,10 +100,13 @@ def cross_check(robot: Robot, samples: int = 1000, seed: int = 0) -> dict[str, A
 
     Raises:
         InvalidInputError: If ``samples`` is outside 1..MAX_SAMPLES.
+        ModelAssumptionError: If the robot is not laid out as the paper's.
     """
     if not isinstance(samples, int) or not 1 <= samples <= MAX_SAMPLES:
         raise InvalidInputError("samples", samples, f"an integer in 1..{MAX_SAMPLES}")
     robot.require_hand_model()
+    if not isinstance(robot, PaperRobot):  # pragma: no cover - refused above
+        raise TypeError("the paper's robot is needed")
     pinocchio = arm_dynamics(robot, "pinocchio")
     rng = np.random.default_rng(seed)
     stats = {

@@ -15,7 +15,6 @@ import numpy as np
 from .formulas import write_configuration
 
 __all__ = [
-    "ARM_JOINTS",
     "CONFIGURATION_NAMES",
     "NQ_PINOCCHIO",
     "PLATFORM_JOINTS",
@@ -25,8 +24,6 @@ __all__ = [
 
 #: Names of the five configuration coordinates, in URDF/Pinocchio joint order.
 CONFIGURATION_NAMES = ("x", "y", "heading", "pan", "tilt")
-#: Actuated arm joints, in order (pan = theta_2, tilt = theta_3 of the paper).
-ARM_JOINTS = ("pan", "tilt")
 #: Prescribed platform joints of the URDF.
 PLATFORM_JOINTS = ("platform_x", "platform_y", "platform_heading")
 #: Size of Pinocchio's configuration vector for this robot.

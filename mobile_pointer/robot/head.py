@@ -17,8 +17,9 @@ import numpy as np
 import pinocchio as pin
 import yourdfpy
 
-from ..errors import RobotDescriptionError
-from .model import Robot
+from ..errors import ModelAssumptionError, RobotDescriptionError
+from ..values import Joints
+from .base import Robot
 from .parameters import joint_limits
 from .spec import RobotSpec, load_spec
 
@@ -52,8 +53,6 @@ class HeadRobot(Robot):
         RobotDescriptionError: Naming a joint or frame that does not exist, a
             tilt axis parallel to the pan axis, or unreadable wheels.
     """
-
-    closed_form_pointing = False
 
     def __init__(self, spec: RobotSpec) -> None:
         self.spec = spec
@@ -129,17 +128,14 @@ class HeadRobot(Robot):
                 f"{where}: tilt_joint",
                 f"'{spec.tilt_joint}' must be a child of the pan joint",
             )
-        self.arm_limits = {
-            "pan": joint_limits(self.model, spec.pan_joint),
-            "tilt": joint_limits(self.model, spec.tilt_joint),
-        }
-        self.parameters = None  # type: ignore[assignment]  # the paper robot only
+        self.arm_joints = Joints(spec.pan_joint, spec.tilt_joint)
+        self.arm_limits = Joints(
+            joint_limits(self.model, spec.pan_joint),
+            joint_limits(self.model, spec.tilt_joint),
+        )
         self.pointing_frame = spec.pointing_frame
         self.pointing_axis = np.array(spec.pointing_axis)
         self._pan_continuous = self.model.joints[4].nq == 2
-        self._model_assumption_problem = RobotDescriptionError(
-            spec.name, "the hand-derived model (Eqs. 14-17) is the paper robot's only"
-        )
 
     def __repr__(self) -> str:
         return f"HeadRobot(name={self.name!r}, urdf={str(self.urdf_path)!r})"
@@ -161,6 +157,16 @@ class HeadRobot(Robot):
             qp[4] = q[3]
             qp[5] = q[4]
         return qp
+
+    def require_hand_model(self) -> None:
+        """A real head is never the paper's: always raises.
+
+        Raises:
+            ModelAssumptionError: The hand-derived model is the paper robot's.
+        """
+        raise ModelAssumptionError(
+            self.name, "the hand-derived model (Eqs. 14-17) is the paper robot's only"
+        )
 
     def _check_axes(self, full: pin.Model, posture: np.ndarray, where: str) -> None:
         data = full.createData()

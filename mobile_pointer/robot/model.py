@@ -1,9 +1,9 @@
-"""The robot: one URDF, read by Pinocchio and yourdfpy.
+"""The paper's robot: one URDF, read by Pinocchio and yourdfpy.
 
-:func:`load_robot` builds the Pinocchio model and visual geometry and the
+:class:`PaperRobot` builds the Pinocchio model and visual geometry and the
 yourdfpy URDF from one file, checks that it describes the 5-DoF pan/tilt
-mobile manipulator this package expects, and reads every physical parameter
-and limit. Nothing else in the package holds a physical constant.
+mobile manipulator of the paper, and reads every physical parameter and
+limit. Nothing else in the package holds a physical constant.
 """
 
 from __future__ import annotations
@@ -17,7 +17,9 @@ import pinocchio as pin
 import yourdfpy
 
 from ..errors import RobotDescriptionError
-from .configuration import ARM_JOINTS, to_pinocchio
+from ..values import ARM_JOINTS, Joints
+from .base import Robot
+from .configuration import to_pinocchio
 from .parameters import (
     GEOMETRY_TOLERANCE,
     hand_model_problem,
@@ -26,7 +28,7 @@ from .parameters import (
     require_limit_tag,
 )
 
-__all__ = ["Robot", "default_urdf_path", "load_robot"]
+__all__ = ["PaperRobot", "default_urdf_path"]
 
 # (joint, URDF type, axis in its parent frame). The kinematics of this package
 # (pointing IK, D-H chain, hand-derived dynamics) is written for this layout.
@@ -54,31 +56,27 @@ def default_urdf_path() -> Path:
     return package.parent / "robot_description" / "mobile_pointer.urdf"
 
 
-class Robot:
-    """The mobile manipulator, as read from one URDF file.
+class PaperRobot(Robot):
+    """The paper's mobile manipulator, as read from one URDF file.
+
+    Its pan and tilt axes meet at a pivot above the platform's reference
+    point, so the pointing IK has the closed form of Eq. 6 and the
+    hand-derived model of Eqs. 14-17 applies.
+
+    Args:
+        urdf_path: A URDF laid out like ``robot_description/mobile_pointer.urdf``.
 
     Attributes:
-        urdf_path: The file the robot was read from.
         urdf: The yourdfpy view of the file (structure, visuals, limits).
-        model: Pinocchio model (nq = 7, nv = 5).
-        data: Pinocchio data for :attr:`model`.
-        visual_model: Pinocchio visual geometry model.
         parameters: Physical parameters read from the file.
-        arm_limits: ``{"pan": JointLimits, "tilt": JointLimits}``, from the
-            Pinocchio model (``effortLimit``, ``velocityLimit``, position
-            limits).
-        wheel_radius: R_w [m].
-        track: b, distance between the drive wheels [m].
-        pointing_frame: The frame whose ``pointing_axis`` points.
-        pointing_axis: Unit axis in that frame.
+        pivot_height: The pivot above the platform's reference point [m].
+
+    Raises:
+        RobotDescriptionError: If the file is missing or unreadable, or a
+            link or joint is missing or of the wrong type or axis.
     """
 
-    #: The pointing IK has the closed form of Eq. 6 (pan and tilt axes meet
-    #: at a pivot straight above the platform reference point).
     closed_form_pointing = True
-    name = "paper"
-    #: The drive wheels' URDF velocity limit [rad/s] (None: no wheel joints).
-    wheel_speed_limit: float | None = None
 
     def __init__(self, urdf_path: Path) -> None:
         self.urdf_path = Path(urdf_path)
@@ -94,11 +92,15 @@ class Robot:
             raise RobotDescriptionError(
                 str(self.urdf_path), f"Pinocchio cannot build it: {exc}"
             ) from None
-        self.arm_limits = {name: joint_limits(self.model, name) for name in ARM_JOINTS}
+        self.name = "paper"
+        self.arm_joints = Joints("pan", "tilt")
+        self.arm_limits = Joints(*(joint_limits(self.model, n) for n in ARM_JOINTS))
         self.data = self.model.createData()
         self.parameters = read_parameters(self.model, self.urdf)
+        self.pivot_height = self.parameters.pivot_height
         self.wheel_radius = self.parameters.wheel_radius
         self.track = self.parameters.track
+        self.wheel_speed_limit = None
         self.pointing_frame = "arm_tip"
         self.pointing_axis = np.array([1.0, 0.0, 0.0])
         self._model_assumption_problem: RobotDescriptionError | None = (
@@ -106,7 +108,7 @@ class Robot:
         )
 
     def __repr__(self) -> str:
-        return f"Robot(urdf_path={str(self.urdf_path)!r})"
+        return f"PaperRobot(urdf_path={str(self.urdf_path)!r})"
 
     def to_pinocchio(
         self, q: Sequence[float] | np.ndarray, out: np.ndarray | None = None
@@ -119,58 +121,10 @@ class Robot:
         """
         return to_pinocchio(q, out)
 
-    def frame_in_world(self, q: np.ndarray, frame: str = "arm_tip") -> np.ndarray:
-        """Pose of a URDF frame in the world, by Pinocchio forward kinematics.
-
-        Args:
-            q: Configuration ``(x, y, heading, pan, tilt)``, shape (5,).
-            frame: Name of a URDF link or joint frame.
-
-        Returns:
-            Homogeneous transform, shape (4, 4).
-
-        Raises:
-            RobotDescriptionError: If the frame does not exist.
-        """
-        if not self.model.existFrame(frame):
-            names = sorted({f.name for f in self.model.frames})
-            raise RobotDescriptionError(frame, f"no such frame; frames are {names}")
-        frame_id = self.model.getFrameId(frame)
-        pin.framesForwardKinematics(self.model, self.data, self.to_pinocchio(q))
-        return self.data.oMf[frame_id].homogeneous.copy()
-
     def require_hand_model(self) -> None:
-        """Raise if the URDF breaks an assumption of the hand-derived model.
-
-        Raises:
-            ModelAssumptionError: Naming the element and the assumption.
-        """
+        """Raise if the URDF breaks an assumption of the hand-derived model."""
         if self._model_assumption_problem is not None:
             raise self._model_assumption_problem
-
-
-def load_robot(robot: str | Path | None = None) -> Robot:
-    """Load a robot: the paper's, a shipped head, or your own.
-
-    Args:
-        robot: None or ``"paper"`` (the package's URDF); a ``.urdf`` file laid
-            out like it; ``"tiago"`` or ``"pr2"`` (from example-robot-data); or
-            a robot config TOML file (``mobile_pointer/robot/configs/``).
-
-    Returns:
-        The robot, with its Pinocchio model, limits and pointing frame.
-
-    Raises:
-        RobotDescriptionError: If the file is missing or unreadable, or a
-            link, joint or frame is missing or of the wrong type or axis.
-    """
-    if robot is None or str(robot) == "paper":
-        return Robot(default_urdf_path())
-    if str(robot).endswith(".urdf"):
-        return Robot(Path(robot))
-    from .head import load_head_robot
-
-    return load_head_robot(robot)
 
 
 def _load_yourdfpy(path: Path) -> yourdfpy.URDF:

@@ -1,40 +1,33 @@
-"""Simulation: scenario schema and loading, closed loop, runs and their files."""
+"""Simulation: the closed loop and its integration paths.
+
+The loop's parts for a scenario (:mod:`.parts`), the loop at one instant
+(:mod:`.closed_loop`, the reference; :mod:`.fast`, compiled), the samples
+both give (:mod:`.samples`), the reference integration (:mod:`.reference_path`,
+:mod:`.piecewise` for discrete control) and the runs (:mod:`.runner`). See
+``docs/derivations.md`` (the closed loop, the fast path) and
+``docs/robustness.md`` (real-world conditions).
+"""
 
 from .closed_loop import ClosedLoop
-from .gain_design import design_gains, gain_report, gain_weights
 from .parts import IntegrationPath, LoopParts, loop_parts
-from .results import check_output_folder, summary_document, write_csv, write_results
-from .run import JointPair, Run, uniform_times
-from .runner import PointingSimulation, simulate
-from .samples import COLUMN, CSV_COLUMNS, LoopSample
-from .scenario import load_scenario, require_output_limits, resolve_scenario
-from .schema import GAIN_CHOICES, MAX_FRAMES, MAX_SAMPLES, Scenario
+from .run import PanAxisCrossingError, Run, uniform_times
+from .runner import PointingSimulation, integration_path, simulate
+from .samples import COLUMN, CSV_COLUMNS, HeldCommand, LoopSample, Sampled
 
 __all__ = [
     "COLUMN",
     "CSV_COLUMNS",
-    "GAIN_CHOICES",
-    "MAX_FRAMES",
-    "MAX_SAMPLES",
     "ClosedLoop",
+    "HeldCommand",
     "IntegrationPath",
-    "JointPair",
     "LoopParts",
     "LoopSample",
+    "PanAxisCrossingError",
     "PointingSimulation",
     "Run",
-    "Scenario",
-    "check_output_folder",
-    "design_gains",
-    "gain_report",
-    "gain_weights",
-    "load_scenario",
+    "Sampled",
+    "integration_path",
     "loop_parts",
-    "require_output_limits",
-    "resolve_scenario",
     "simulate",
-    "summary_document",
     "uniform_times",
-    "write_csv",
-    "write_results",
 ]

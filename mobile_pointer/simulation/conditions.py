@@ -14,6 +14,7 @@ import numpy as np
 from ..control import ArmMeasurement
 from ..dynamics import (
     ArmDynamics,
+    DynamicsMethod,
     PinocchioArmDynamics,
     PrescribedPlatformPlant,
     arm_dynamics,
@@ -23,10 +24,16 @@ from ..dynamics import (
 from ..motion import PlatformState
 from ..motion.formulas import yaw_disturbance as yaw_disturbance_at
 from ..robot import Robot
+from ..scenario.conditions import DisturbanceConfig, ModelErrorConfig, SensorsConfig
 from .closed_loop import Disturbance
-from .conditions_schema import DisturbanceConfig, ModelErrorConfig, SensorsConfig
 
-__all__ = ["Sensors", "controller_model", "plant_model", "yaw_disturbance"]
+__all__ = [
+    "Sensors",
+    "controller_model",
+    "payload_direction",
+    "plant_model",
+    "yaw_disturbance",
+]
 
 
 class Sensors:
@@ -100,21 +107,44 @@ def yaw_disturbance(config: DisturbanceConfig) -> Disturbance | None:
     return functools.partial(yaw_disturbance_at, amplitude, omega)
 
 
-def controller_model(robot: Robot, method: str, error: ModelErrorConfig) -> ArmDynamics:
+def controller_model(
+    robot: Robot, method: DynamicsMethod, error: ModelErrorConfig
+) -> ArmDynamics:
     """The controller's M_M, h_M: the URDF's, or a scaled copy (Pinocchio)."""
     if all(s == 1.0 for s in (*error.mass_scale, *error.inertia_scale)):
         return arm_dynamics(robot, method)
-    return PinocchioArmDynamics(
-        scaled_arm_model(robot.model, error.mass_scale, error.inertia_scale),
-        robot.to_pinocchio,
+    scaled = scaled_arm_model(
+        robot.model, error.mass_scale, error.inertia_scale, robot.arm_joints
     )
+    return PinocchioArmDynamics(scaled, robot.to_pinocchio)
+
+
+def payload_direction(robot: Robot) -> np.ndarray:
+    """The pointing axis in the tilt joint's frame: where a payload sits.
+
+    The paper's arm is the tilt frame's x; a real head's camera looks along
+    its pointing axis, fixed to the tilt joint's body.
+    """
+    model = robot.model
+    frame = model.frames[model.getFrameId(robot.pointing_frame)]
+    joint = frame.parentJoint
+    placement = frame.placement
+    tilt = model.getJointId(robot.arm_joints.tilt)
+    while joint != tilt and joint > 0:  # a frame on a body below the tilt's
+        placement = model.jointPlacements[joint] * placement
+        joint = model.parents[joint]
+    return np.asarray(placement.rotation @ robot.pointing_axis, dtype=float)
 
 
 def plant_model(robot: Robot, error: ModelErrorConfig) -> PrescribedPlatformPlant:
     """The plant: the URDF truth, plus the payload if there is one."""
     if error.payload_mass == 0.0:
         return PrescribedPlatformPlant(robot.model, robot.to_pinocchio)
-    return PrescribedPlatformPlant(
-        with_payload(robot.model, error.payload_mass, error.payload_distance),
-        robot.to_pinocchio,
+    loaded = with_payload(
+        robot.model,
+        error.payload_mass,
+        error.payload_distance,
+        robot.arm_joints.tilt,
+        payload_direction(robot),
     )
+    return PrescribedPlatformPlant(loaded, robot.to_pinocchio)

@@ -19,11 +19,12 @@ from ..control import ArmRange, GainSchedule
 from ..dynamics import ArmDynamics, PrescribedPlatformPlant
 from ..motion import PlatformTrajectory, TargetTrajectory
 from ..pointing import HeadPointingIK, Pointing, PointingIK
-from ..robot import Robot
+from ..robot import PaperRobot, Robot
+from ..scenario import Scenario
+from ..values import Joints
 from .closed_loop import Disturbance
 from .conditions import controller_model, plant_model, yaw_disturbance
 from .samples import Sampled
-from .schema import Scenario
 
 __all__ = ["IntegrationPath", "LoopParts", "loop_parts"]
 
@@ -56,7 +57,7 @@ class LoopParts:
     plant: PrescribedPlatformPlant
     controller_dynamics: ArmDynamics
     limits: ArmRange
-    torque_limits: tuple[float, float] | None
+    torque_limits: Joints[float] | None
     disturbance: Disturbance | None
 
 
@@ -64,11 +65,11 @@ def loop_parts(robot: Robot, scenario: Scenario) -> LoopParts:
     """The loop's parts of a scenario on a robot (checked by the scenario)."""
     target = scenario.target_trajectory()
     pointing: Pointing = (
-        PointingIK(target, robot.parameters.pivot_height)
-        if robot.closed_form_pointing
+        PointingIK(target, robot.pivot_height)
+        if isinstance(robot, PaperRobot)
         else HeadPointingIK(robot, target)
     )
-    pan, tilt = robot.arm_limits["pan"], robot.arm_limits["tilt"]
+    pan, tilt = robot.arm_limits
     urdf = scenario.actuators.limits == "urdf"
     return LoopParts(
         robot=robot,
@@ -81,7 +82,7 @@ def loop_parts(robot: Robot, scenario: Scenario) -> LoopParts:
             robot, scenario.arm.controller_model, scenario.model_error
         ),
         limits=ArmRange(pan.lower, pan.upper, tilt.lower, tilt.upper),
-        torque_limits=(pan.effort, tilt.effort) if urdf else None,
+        torque_limits=Joints(pan.effort, tilt.effort) if urdf else None,
         disturbance=yaw_disturbance(scenario.disturbance),
     )
 

@@ -17,7 +17,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from ..control import DiscreteController
-from ..errors import ScenarioError
+from ..errors import UnstableLoopError
 from .closed_loop import ClosedLoop, HeldCommand, saturate_pair
 from .conditions import Sensors
 from .run import uniform_times
@@ -25,7 +25,6 @@ from .run import uniform_times
 __all__ = [
     "DIVERGED_RATE",
     "DiscreteTrajectory",
-    "UnstableLoopError",
     "run_discrete",
     "unstable_loop",
 ]
@@ -33,10 +32,6 @@ __all__ = [
 #: Arm rate [rad/s] (100 times the URDF's velocity limit) beyond which the
 #: discrete loop is taken to be unstable and the run stops.
 DIVERGED_RATE = 1000.0
-
-
-class UnstableLoopError(ScenarioError):
-    """The controller's rate and latency make the closed loop unstable."""
 
 
 class DiscreteTrajectory:

@@ -16,21 +16,21 @@ import math
 
 import numpy as np
 
-from ..control import GAIN_SETS, GainSchedule
+from ..control import GAIN_SETS, GainSchedule, GainSet
 from ..errors import InvalidInputError, PointingSingularityError, ScenarioError
-from ..robot import ARM_JOINTS, Robot
-from .gain_design import design_gains
+from ..robot import Robot
+from ..scenario import MAX_RHS_EVALUATIONS, Method, Scenario, design_gains
+from ..values import ARM_JOINTS, Joints
 from .parts import IntegrationPath, loop_parts
 from .reference_path import ReferencePath
-from .run import JointPair, PanAxisCrossingError, Run, uniform_times
+from .run import PanAxisCrossingError, Run, uniform_times
 from .samples import CSV_COLUMNS, Sampled
-from .schema import MAX_RHS_EVALUATIONS, Scenario
 from .stiffness import RK45_STABILITY, rk45_estimate
 
 __all__ = ["RK45_STABILITY", "PointingSimulation", "rk45_estimate", "simulate"]
 
 
-def integration_path(method: str) -> IntegrationPath:
+def integration_path(method: Method) -> IntegrationPath:
     """The path that integrates ``simulation.method``."""
     if method == "RK45-fast":
         from .fast import FastPath  # numba loads only for it
@@ -59,7 +59,7 @@ class PointingSimulation:
         self.parts = loop_parts(robot, scenario)
         self.path = integration_path(scenario.simulation.method)
         for k, joint in enumerate(ARM_JOINTS):
-            value, limit = scenario.arm.initial_position[k], robot.arm_limits[joint]
+            value, limit = scenario.arm.initial_position[k], robot.arm_limits[k]
             if not limit.lower <= value <= limit.upper:
                 raise ScenarioError(
                     f"arm.initial_position[{k}]",
@@ -73,7 +73,7 @@ class PointingSimulation:
             raise self._singular(exc, "at t = 0 s") from None
         self._schedules: dict[str, GainSchedule] = {}
 
-    def require_affordable(self, names: tuple[str, ...]) -> None:
+    def require_affordable(self, names: tuple[GainSet, ...]) -> None:
         """Refuse, before any of them runs, gain sets too stiff for RK45.
 
         Raises:
@@ -82,7 +82,7 @@ class PointingSimulation:
         for name in names:
             self._schedule(name)
 
-    def _schedule(self, name: str) -> GainSchedule:
+    def _schedule(self, name: GainSet) -> GainSchedule:
         """The gains of set ``name``, once known affordable (and covered)."""
         if name in self._schedules:
             return self._schedules[name]
@@ -111,7 +111,7 @@ class PointingSimulation:
             f"{when}: {exc.detail}",
         )
 
-    def run(self, name: str) -> Run:
+    def run(self, name: GainSet) -> Run:
         """Simulate with gain set ``name``.
 
         Args:
@@ -141,7 +141,7 @@ class PointingSimulation:
             raise
         return self._assemble(name, schedule, sampled)
 
-    def _assemble(self, name: str, schedule: GainSchedule, sampled: Sampled) -> Run:
+    def _assemble(self, name: GainSet, schedule: GainSchedule, sampled: Sampled) -> Run:
         """The run from what its integration path sampled."""
         sc = self.scenario
         columns, dense = sampled.columns, sampled.dense
@@ -160,16 +160,16 @@ class PointingSimulation:
             schedule=schedule,
             columns={k: columns[k] for k in CSV_COLUMNS},
             horizon=sc.gains.horizon,
-            error_at_tf=JointPair(sampled.at_tf.pan_error, sampled.at_tf.tilt_error),
-            e_max=JointPair(sc.gains.pan.e_max, sc.gains.tilt.e_max),
+            error_at_tf=Joints(sampled.at_tf.pan_error, sampled.at_tf.tilt_error),
+            e_max=Joints(sc.gains.pan.e_max, sc.gains.tilt.e_max),
             rhs_evaluations=sampled.rhs_evaluations,
             wall_time_s=sampled.wall_time_s,
             configuration=configuration,
             target=lambda t: np.array(target.at(t)[:3]),
-            limits={j: self.robot.arm_limits[j] for j in ARM_JOINTS},
+            limits=self.robot.arm_limits,
             torque_limited=self.parts.torque_limits is not None,
             unreachable_time=sampled.unreachable_samples / sc.simulation.output_rate,
-            integration_tolerance=JointPair(
+            integration_tolerance=Joints(
                 *(
                     sc.simulation.atol
                     + sc.simulation.rtol * float(np.max(np.abs(columns[j])))
@@ -177,11 +177,12 @@ class PointingSimulation:
                 )
             ),
             platform=sampled.platform,
+            robot_name=self.robot.name,
         )
 
 
 def simulate(
-    robot: Robot, scenario: Scenario | None = None, gains: str = "optimal"
+    robot: Robot, scenario: Scenario | None = None, gains: GainSet = "optimal"
 ) -> Run:
     """Run one scenario with one gain set.
 

@@ -8,46 +8,20 @@ sweep recognises the cases it has already stored.
 
 from __future__ import annotations
 
-import copy
 import hashlib
 import itertools
 import json
 from collections.abc import Iterator
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
 from ..errors import InvalidInputError
-from ..simulation import resolve_scenario
+from ..scenario import get_dotted, resolve_scenario, set_dotted
+from .spec import Axis, SweepSpec
 
-if TYPE_CHECKING:
-    from .spec import Axis, SweepSpec
-
-__all__ = ["Case", "case_id", "expand_cases", "flat_inputs", "get_dotted", "set_dotted"]
-
-
-def get_dotted(data: dict[str, Any], key: str) -> tuple[bool, Any]:
-    """``(True, value)`` at a dotted key, or ``(False, what is valid there)``."""
-    node: Any = data
-    for depth, part in enumerate(key.split(".")):
-        if not isinstance(node, dict) or part not in node:
-            where = ".".join(key.split(".")[:depth]) or "the scenario"
-            valid = sorted(node) if isinstance(node, dict) else []
-            return False, f"valid in {where}: {valid}"
-        node = node[part]
-    return True, node
-
-
-def set_dotted(data: dict[str, Any], key: str, value: Any) -> dict[str, Any]:
-    """A deep copy of ``data`` with the dotted key set to ``value``."""
-    out = copy.deepcopy(data)
-    node = out
-    *parents, last = key.split(".")
-    for part in parents:
-        node = node.setdefault(part, {})
-    node[last] = value
-    return out
+__all__ = ["Case", "case_id", "expand_cases", "flat_inputs"]
 
 
 def case_id(resolved: dict[str, Any], gains: str, gains_only: bool) -> str:

@@ -10,17 +10,18 @@ import math
 import os
 import socket
 import time
-from functools import lru_cache
 from typing import Any
 
 import pyarrow as pa
 
-from ..robot import Robot, load_robot
-from ..simulation import PointingSimulation, gain_report, resolve_scenario
+from ..control import GainSet
+from ..results import RunSummary, summarize
+from ..scenario import GainReport, Scenario, gain_report, resolve_scenario, robot_for
+from ..simulation import PointingSimulation
+from ..values import ARM_JOINTS
 
 __all__ = ["BASE_COLUMNS", "METRIC_COLUMNS", "case_row", "run_batch"]
 
-_JOINTS = ("pan", "tilt")
 _PER_JOINT = (
     "error_at_tf",
     "max_error_after_tf",
@@ -42,7 +43,7 @@ BASE_COLUMNS: tuple[tuple[str, pa.DataType], ...] = (
 #: Metric columns and their types; ``worst_error_ratio`` is the largest
 #: ``max |e| after t_f / e_max`` of the two joints (<= 1: tolerance met).
 METRIC_COLUMNS: tuple[tuple[str, pa.DataType], ...] = (
-    *((f"{m}.{j}", pa.float64()) for m in _PER_JOINT for j in _JOINTS),
+    *((f"{m}.{j}", pa.float64()) for m in _PER_JOINT for j in ARM_JOINTS),
     ("max_error_after_tf", pa.float64()),
     ("worst_error_ratio", pa.float64()),
     ("unreachable_time", pa.float64()),
@@ -55,57 +56,49 @@ METRIC_COLUMNS: tuple[tuple[str, pa.DataType], ...] = (
 )
 
 
-def _first(value: Any) -> float:
-    """A gain at t = 0 (time-varying gains are lists over time)."""
-    return float(value[0] if isinstance(value, list) else value)
-
-
-def case_row(summary: dict[str, Any]) -> dict[str, Any]:
-    """The metric columns of one run, from ``Run.summary()``."""
+def case_row(summary: RunSummary) -> dict[str, Any]:
+    """The metric columns of one run, from its summary."""
     row: dict[str, Any] = {}
-    for joint in _JOINTS:
-        for name, source in (
-            ("error_at_tf", "error_at_tf"),
-            ("max_error_after_tf", "max_abs_error_after_tf"),
-            ("rms_error_after_tf", "rms_error_after_tf"),
-            ("peak_torque", "peak_torque"),
-            ("applied_peak_torque", "applied_peak_torque"),
-            ("saturated_fraction", "saturated_fraction"),
-            ("settling_time", "settling_time"),
-            ("e_max", "e_max"),
+    for k, joint in enumerate(ARM_JOINTS):
+        for name, values in (
+            ("error_at_tf", summary.error_at_tf),
+            ("max_error_after_tf", summary.max_abs_error_after_tf),
+            ("rms_error_after_tf", summary.rms_error_after_tf),
+            ("peak_torque", summary.peak_torque),
+            ("applied_peak_torque", summary.applied_peak_torque),
+            ("saturated_fraction", summary.saturated_fraction),
+            ("settling_time", summary.settling_time),
+            ("e_max", summary.e_max),
         ):
-            row[f"{name}.{joint}"] = summary[source][joint]
-        row[f"kp.{joint}"] = summary["gains"][joint]["kp"]
-        row[f"kv.{joint}"] = summary["gains"][joint]["kv"]
-    late = [row[f"max_error_after_tf.{j}"] for j in _JOINTS]
-    if None not in late:
-        row["max_error_after_tf"] = max(late)
+            row[f"{name}.{joint}"] = values[k]
+        row[f"kp.{joint}"] = summary.gains[k].kp
+        row[f"kv.{joint}"] = summary.gains[k].kv
+    late = summary.max_abs_error_after_tf
+    if late.pan is not None and late.tilt is not None:
+        row["max_error_after_tf"] = max(late.pan, late.tilt)
         row["worst_error_ratio"] = max(
-            row[f"max_error_after_tf.{j}"] / row[f"e_max.{j}"] for j in _JOINTS
+            late.pan / summary.e_max.pan, late.tilt / summary.e_max.tilt
         )
-    for name in (
-        "unreachable_time",
-        "tolerance_met_at_tf",
-        "tolerance_met",
-        "rhs_evaluations",
-    ):
-        row[name] = summary[name]
+    row["unreachable_time"] = summary.unreachable_time
+    row["tolerance_met_at_tf"] = summary.tolerance_met_at_tf
+    row["tolerance_met"] = summary.tolerance_met
+    row["rhs_evaluations"] = summary.rhs_evaluations
     return row
 
 
-def _gains_row(report: dict[str, Any], name: str, scenario: Any) -> dict[str, Any]:
+def _gains_row(report: GainReport, name: GainSet, scenario: Scenario) -> dict[str, Any]:
     row: dict[str, Any] = {}
-    for joint in _JOINTS:
-        row[f"kp.{joint}"] = _first(report[name][joint]["kp"])
-        row[f"kv.{joint}"] = _first(report[name][joint]["kv"])
+    for joint in ARM_JOINTS:
+        if name == "riccati_finite":
+            series = getattr(report.riccati_finite, joint)
+            kp, kv = series.kp[0], series.kv[0]
+        else:
+            gains = getattr(getattr(report, name), joint)
+            kp, kv = gains.kp, gains.kv
+        row[f"kp.{joint}"] = float(kp)
+        row[f"kv.{joint}"] = float(kv)
         row[f"e_max.{joint}"] = scenario.joint_gains(joint).e_max
     return row
-
-
-@lru_cache(maxsize=4)
-def _robot(config: str) -> Robot:
-    """The scenario's robot (``robot.config``), loaded once per worker."""
-    return load_robot(config)
 
 
 def run_case(task: dict[str, Any]) -> dict[str, Any]:
@@ -125,13 +118,8 @@ def run_case(task: dict[str, Any]) -> dict[str, Any]:
         if task["gains_only"]:
             row.update(_gains_row(gain_report(scenario), task["gains"], scenario))
         else:
-            row.update(
-                case_row(
-                    PointingSimulation(_robot(scenario.robot.config), scenario)
-                    .run(task["gains"])
-                    .summary()
-                )
-            )
+            simulation = PointingSimulation(robot_for(scenario), scenario)
+            row.update(case_row(summarize(simulation.run(task["gains"]))))
     except Exception as exc:  # a failing case is a row, never a failed sweep
         row["error"] = (
             str(exc)

@@ -14,9 +14,9 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from ..errors import InvalidInputError, ScenarioError, ScenarioFileError
-from ..simulation import GAIN_CHOICES, load_scenario, resolve_scenario
-from .cases import get_dotted, set_dotted
+from ..control import GAIN_SETS
+from ..errors import InvalidInputError, ScenarioError, ScenarioFileError, SweepFileError
+from ..scenario import get_dotted, load_scenario, resolve_scenario, set_dotted
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -27,7 +27,6 @@ __all__ = [
     "AXIS_KINDS",
     "MAX_CASES",
     "Axis",
-    "SweepFileError",
     "SweepSpec",
     "load_sweep",
 ]
@@ -37,11 +36,7 @@ AXIS_KINDS = ("values", "uniform", "normal", "choice")
 #: Most cases one sweep may hold.
 MAX_CASES = 1_000_000
 _TOP_KEYS = ("base", "samples", "seed", "gains", "gains_only", "batch", "axis")
-_GAIN_SETS = tuple(g for g in GAIN_CHOICES if g not in ("both", "all"))
-
-
-class SweepFileError(ScenarioError):
-    """A sweep file holds an unknown key or a bad value (the key is named)."""
+_GAIN_SETS = GAIN_SETS
 
 
 @dataclass(frozen=True)

@@ -14,8 +14,8 @@ from typing import Any
 
 import numpy as np
 
-from ..robot import ARM_JOINTS
 from ..simulation import Run
+from ..values import ARM_JOINTS
 from .path_plot import draw_path, target_moves, target_panel
 
 __all__ = ["EARLY", "FIGURES", "draw_figures", "save_figures"]
@@ -191,19 +191,16 @@ def _torques(runs: Mapping[str, Run], horizon: float) -> Any:
         _applied(early, runs, joint, until=EARLY)
         low, high = early.dataLim.intervaly
         pad = 0.08 * max(high - low, 1e-3)
-        if joint in limits:
-            effort = limits[joint].effort
-            for ax in (whole, early):
-                for sign in (1.0, -1.0):
-                    ax.axhline(
-                        sign * effort,
-                        color="k",
-                        lw=1,
-                        ls=(0, (5, 3)),
-                        label=f"URDF effort limit ±{effort:g} N m"
-                        if sign > 0
-                        else None,
-                    )
+        effort = getattr(limits, joint).effort
+        for ax in (whole, early):
+            for sign in (1.0, -1.0):
+                ax.axhline(
+                    sign * effort,
+                    color="k",
+                    lw=1,
+                    ls=(0, (5, 3)),
+                    label=f"URDF effort limit ±{effort:g} N m" if sign > 0 else None,
+                )
         early.set_ylim(low - pad, high + pad)  # the limits show if they are near
         early.set_xlim(0.0, EARLY)
         whole.axvline(
@@ -271,7 +268,7 @@ def _applied_torque(ax: Any, run: Run, joint: str, color: str) -> None:
         alpha=0.6,
         label=f"{_LABEL[run.name]}: applied",
     )
-    effort = run.limits[joint].effort
+    effort = getattr(run.limits, joint).effort
     if any(line.get_label().startswith("limit") for line in ax.lines):
         return  # drawn for an earlier run
     for sign in (1.0, -1.0):

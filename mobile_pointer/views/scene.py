@@ -44,7 +44,7 @@ from collections.abc import Callable, Sequence
 import numpy as np
 import pinocchio as pin
 
-from ..robot import Robot
+from ..robot import PaperRobot, Robot
 from ..simulation import Run
 from ._meshcat import Animation, meshcat, mg
 from .visuals import Y_TO_X, animated_links, material, translation, visual_objects
@@ -96,7 +96,7 @@ class PointingScene:
             else np.asarray(target_path, dtype=float).reshape(-1, 3)
         )
         self.moving = bool(np.ptp(self.target_path, axis=0).max() > 0.0)
-        self.paper = robot.parameters is not None
+        self.paper = isinstance(robot, PaperRobot)
         self.scaled_line = self.moving or not self.paper
         self.model = pin.Model(robot.model)
         self.data = self.model.createData()
@@ -141,7 +141,7 @@ class PointingScene:
         for node, shape, placement, rgba in self.visuals():
             vis[node].set_object(shape, material(rgba))
             vis[node].set_transform(placement)
-        if self.paper:
+        if isinstance(self.robot, PaperRobot):
             tip = self.robot.parameters.arm_length
             ray = vis[f"{ROOT}/robot/arm/ray"]
             ray.set_object(mg.Cylinder(RAY_LENGTH, 0.008), material(RAY_RGBA))

@@ -14,7 +14,8 @@ from mobile_pointer.control import (
     controller_for_law,
 )
 from mobile_pointer.motion import motion_in_world
-from mobile_pointer.simulation import ClosedLoop, design_gains, loop_parts
+from mobile_pointer.scenario import design_gains
+from mobile_pointer.simulation import ClosedLoop, loop_parts
 from mobile_pointer.simulation.conditions import Sensors
 from mobile_pointer.simulation.piecewise import run_discrete
 
@@ -183,7 +184,10 @@ def test_platform_feedforward_ablation_is_explained_by_the_coupling(robot):
         for law in ("computed_torque", "computed_torque_fixed_platform", "pd_gravity")
     }
     after = runs["computed_torque"].columns["t"] >= scenario.gains.horizon
-    peak = {law: run.summary()["max_abs_error_after_tf"] for law, run in runs.items()}
+    peak = {
+        law: mp.summarize(run).to_json()["max_abs_error_after_tf"]
+        for law, run in runs.items()
+    }
     assert (
         peak["computed_torque_fixed_platform"]["pan"]
         > 10 * peak["computed_torque"]["pan"]

@@ -10,7 +10,7 @@ import pytest
 
 import mobile_pointer as mp
 from mobile_pointer.control import FiniteHorizonGains, GainWeights
-from mobile_pointer.simulation import resolve_scenario
+from mobile_pointer.scenario import resolve_scenario
 
 
 def _closed_form(w: GainWeights) -> tuple[float, float]:

@@ -105,7 +105,7 @@ def test_a_target_straight_above_asks_for_the_head_to_look_up(name):
         np.array([0, 0, 0, ref.pan, 0.9 * ref.tilt]), robot.pointing_frame
     )
     assert (up[:3, :3] @ robot.pointing_axis)[2] > 0.5  # towards the target, up
-    assert abs(ref.tilt) > robot.arm_limits["tilt"].upper - 1e-9 or abs(ref.tilt) > 1.0
+    assert abs(ref.tilt) > robot.arm_limits.tilt.upper - 1e-9 or abs(ref.tilt) > 1.0
     assert (ref.pan_rate, ref.tilt_rate, ref.pan_acc, ref.tilt_acc) == (0, 0, 0, 0)
 
 

@@ -20,7 +20,7 @@ def head(request):
 
 def test_tiago_limits_come_from_its_urdf():
     robot = load_head_robot("tiago")
-    pan, tilt = robot.arm_limits["pan"], robot.arm_limits["tilt"]
+    pan, tilt = robot.arm_limits.pan, robot.arm_limits.tilt
     assert (pan.lower, pan.upper) == (-1.308996939, 1.308996939)
     assert (tilt.lower, tilt.upper) == (-1.0471975512, 0.785398163397)
     assert (pan.effort, tilt.effort, pan.velocity) == (5.197, 2.77, 3.0)

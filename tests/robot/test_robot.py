@@ -96,7 +96,7 @@ def test_gravity_is_pinocchio_standard(robot, params):
 
 
 def test_arm_joint_limits(robot):
-    pan, tilt = robot.arm_limits["pan"], robot.arm_limits["tilt"]
+    pan, tilt = robot.arm_limits.pan, robot.arm_limits.tilt
     assert math.isinf(pan.lower) and math.isinf(pan.upper)
     assert tilt.lower == pytest.approx(-0.5) and tilt.upper == pytest.approx(
         math.pi / 2

@@ -36,7 +36,10 @@ def test_explicit_ideal_conditions_run_bit_for_bit_the_paper(robot, paper_run):
     run = mp.simulate(robot, mp.load_scenario({n: data[n] for n in SECTIONS}))
     for column, values in paper_run.columns.items():
         np.testing.assert_array_equal(run.columns[column], values, err_msg=column)
-    assert run.summary()["error_at_tf"] == paper_run.summary()["error_at_tf"]
+    assert (
+        mp.summarize(run).to_json()["error_at_tf"]
+        == mp.summarize(paper_run).to_json()["error_at_tf"]
+    )
 
 
 #: The paper run's numbers from main before the conditions existed (the
@@ -62,7 +65,7 @@ def test_default_run_keeps_the_numbers_from_before(paper_run):
     the two would differ by the integrator's error (7e-8 rad at these
     tolerances, benchmarks/README.md).
     """
-    summary = paper_run.summary()
+    summary = mp.summarize(paper_run).to_json()
     same_steps = summary["rhs_evaluations"] == BEFORE["rhs_evaluations"]
     if not same_steps:
         assert summary["rhs_evaluations"] == pytest.approx(1904, rel=0.05)
@@ -85,13 +88,15 @@ def test_unreachable_target_is_clamped_and_timed(robot):
     run = mp.simulate(robot, scenario)
     c = run.columns
     h = robot.parameters.pivot_height
-    lower = robot.arm_limits["tilt"].lower
+    lower = robot.arm_limits.tilt.lower
     rho = np.hypot(target[0] - c["x"], target[1] - c["y"])
     elevation = np.arctan2(target[2] - h, rho)
     outside = elevation < lower
     assert outside.sum() > 10
     expected = outside.sum() / scenario.simulation.output_rate
-    assert run.summary()["unreachable_time"] == pytest.approx(expected, abs=1e-12)
+    assert mp.summarize(run).to_json()["unreachable_time"] == pytest.approx(
+        expected, abs=1e-12
+    )
     np.testing.assert_array_equal(c["tilt_des"][outside], lower)
     np.testing.assert_allclose(c["tilt_des"][~outside], elevation[~outside], atol=1e-12)
     # The arm is held at the limit (within the tracking error) meanwhile.

@@ -36,7 +36,7 @@ def riccati_limited(robot):
 
 def test_applied_torque_never_exceeds_the_urdf_effort(riccati_limited):
     """The Riccati run asks for more than 30 N m on pan; the plant gets 30."""
-    c, summary = riccati_limited.columns, riccati_limited.summary()
+    c, summary = riccati_limited.columns, mp.summarize(riccati_limited).to_json()
     for joint in ("pan", "tilt"):
         commanded, applied = c[f"tau_{joint}"], c[f"tau_{joint}_applied"]
         assert np.max(np.abs(applied)) <= EFFORT[joint]
@@ -54,7 +54,7 @@ def test_limits_that_never_bind_change_nothing(robot):
     """Optimal gains stay far below 30 N m: "urdf" is bit for bit "none"."""
     free = mp.simulate(robot, _scenario())
     limited = mp.simulate(robot, _scenario(actuators={"limits": "urdf"}))
-    assert free.summary()["peak_torque"]["pan"] < EFFORT["pan"]
+    assert mp.summarize(free).to_json()["peak_torque"]["pan"] < EFFORT["pan"]
     for name, values in free.columns.items():
         np.testing.assert_array_equal(limited.columns[name], values, err_msg=name)
 

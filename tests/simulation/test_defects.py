@@ -61,11 +61,11 @@ def test_desired_pan_follows_the_actual_pan_on_a_circling_path(robot):
 
 def test_a_missed_tolerance_and_an_over_speed_are_reported(robot):
     riccati = mp.simulate(robot, gains="riccati")
-    warnings = riccati.summary()["warnings"]
+    warnings = mp.summarize(riccati).to_json()["warnings"]
     error = abs(riccati.error_at_tf.pan)
     assert error > riccati.e_max.pan  # the paper's Riccati gains miss on pan
     assert any("pan error" in w and f"{error:.3g}" in w for w in warnings)
-    assert riccati.summary()["tolerance_met_at_tf"] is False
+    assert mp.summarize(riccati).to_json()["tolerance_met_at_tf"] is False
     # A target that passes 5 cm beside the pivot asks for a pan rate far past
     # the URDF's 10 rad/s: reported, with the peak from the trajectory.
     near = mp.load_scenario(
@@ -80,15 +80,15 @@ def test_a_missed_tolerance_and_an_over_speed_are_reported(robot):
         }
     )
     run = mp.simulate(robot, near, gains="optimal")
-    summary = run.summary()
+    summary = mp.summarize(run).to_json()
     peak = float(np.max(np.abs(run.columns["pan_rate"])))
-    limit = robot.arm_limits["pan"].velocity
+    limit = robot.arm_limits.pan.velocity
     assert peak > limit
     assert summary["peak_rate"]["pan"] == peak
     assert summary["over_velocity_limit"]["pan"] is True
     assert any("pan rate" in w and f"{limit:g} rad/s" in w for w in summary["warnings"])
     # The optimal run on the paper's scenario has nothing to report.
-    assert mp.simulate(robot).summary()["warnings"] == []
+    assert mp.summarize(mp.simulate(robot)).to_json()["warnings"] == []
 
 
 def test_an_overhead_target_gets_one_clear_sentence(robot):

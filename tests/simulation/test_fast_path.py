@@ -12,7 +12,8 @@ from scipy.integrate import RK45
 
 import mobile_pointer as mp
 from mobile_pointer.control import controller_for_law
-from mobile_pointer.simulation import ClosedLoop, PointingSimulation, design_gains
+from mobile_pointer.scenario import design_gains
+from mobile_pointer.simulation import ClosedLoop, PointingSimulation
 from mobile_pointer.simulation.fast import FastLoop, loop_table
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"

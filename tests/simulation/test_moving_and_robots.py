@@ -61,11 +61,11 @@ def test_real_heads_track_with_the_linear_error_dynamics(config):
     data = scenario.as_dict()
     data["simulation"]["duration"] = 3.0
     run = mp.simulate(robot, mp.load_scenario(data))
-    summary = run.summary()
+    summary = mp.summarize(run).to_json()
     assert summary["unreachable_time"] == 0.0 and summary["warnings"] == []
     for joint in ("pan", "tilt"):
         assert _eq26_error(run, joint, 3.0) < 1e-6
-        assert summary["peak_torque"][joint] < robot.arm_limits[joint].effort
+        assert summary["peak_torque"][joint] < getattr(robot.arm_limits, joint).effort
 
 
 def test_the_paper_robot_through_the_general_ik_runs_the_same_loop(robot):
@@ -100,12 +100,12 @@ def test_tiago_out_of_reach_is_clamped_and_reported(target, what):
         }
     )
     run = mp.simulate(robot, scenario)
-    summary = run.summary()
+    summary = mp.summarize(run).to_json()
     assert summary["unreachable_time"] == pytest.approx(2.0 + 0.01, abs=0.011), what
     limits = robot.arm_limits
     held = (
-        ("pan", limits["pan"].upper if what == "behind" else None),
-        ("tilt", limits["tilt"].upper if what == "above" else None),
+        ("pan", limits.pan.upper if what == "behind" else None),
+        ("tilt", limits.tilt.upper if what == "above" else None),
     )
     for joint, limit in held:
         if limit is not None:

@@ -10,7 +10,8 @@ from support.arm import arm_matrices
 
 import mobile_pointer as mp
 from mobile_pointer.motion import WheelDrive
-from mobile_pointer.simulation import PointingSimulation, design_gains, resolve_scenario
+from mobile_pointer.scenario import design_gains, resolve_scenario
+from mobile_pointer.simulation import PointingSimulation
 
 
 @pytest.fixture(scope="module")
@@ -244,7 +245,7 @@ def test_unreachable_tilt_is_clamped_not_refused(robot):
     """
     scenario = resolve_scenario({"target": {"position": [0.3, 0.3, 0.0]}})
     run = PointingSimulation(robot, scenario).run("optimal")
-    assert run.summary()["unreachable_time"] > 0.0
+    assert mp.summarize(run).to_json()["unreachable_time"] > 0.0
 
 
 def test_torques_are_reported_against_the_urdf_effort_limits(robot, paper):
@@ -254,15 +255,15 @@ def test_torques_are_reported_against_the_urdf_effort_limits(robot, paper):
 
     joints = {j.get("name"): j for j in ET.parse(default_urdf_path()).iter("joint")}
     for run in paper.values():
-        summary = run.summary()
+        summary = mp.summarize(run).to_json()
         for joint in ("pan", "tilt"):
             limit = float(joints[joint].find("limit").get("effort"))
             assert summary["effort_limit"][joint] == limit
             peak = np.max(np.abs(run.columns[f"tau_{joint}"]))
             assert summary["over_effort_limit"][joint] == bool(peak > limit)
     # The paper's point: the Riccati start exceeds what the pan motor gives.
-    assert paper["riccati"].summary()["over_effort_limit"]["pan"]
-    assert not paper["optimal"].summary()["over_effort_limit"]["pan"]
+    assert mp.summarize(paper["riccati"]).over_effort_limit.pan
+    assert not mp.summarize(paper["optimal"]).over_effort_limit.pan
 
 
 def test_paper_worst_case_misses_the_tolerance_with_its_own_gains(robot):

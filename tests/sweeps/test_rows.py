@@ -8,7 +8,8 @@ import numpy as np
 import pyarrow.parquet as pq
 
 import mobile_pointer as mp
-from mobile_pointer.simulation import PointingSimulation, load_scenario
+from mobile_pointer.scenario import load_scenario
+from mobile_pointer.simulation import PointingSimulation
 from mobile_pointer.sweeps import ResultStore, expand_cases, load_sweep
 from mobile_pointer.sweeps.engine import _task, row_schema
 from mobile_pointer.sweeps.metrics import run_batch

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from mobile_pointer.cli import main
-from mobile_pointer.simulation import load_scenario
+from mobile_pointer.scenario import load_scenario
 from mobile_pointer.sweeps import expand_cases, load_sweep
 from tests.support.sweeps import write
 
@@ -137,7 +137,7 @@ def test_a_bad_sweep_file_exits_2_naming_the_key_and_starts_no_cluster(
 
 
 def test_gains_only_rows_are_the_designed_gains(tmp_path: Path) -> None:
-    from mobile_pointer.simulation import gain_report
+    from mobile_pointer.scenario import gain_report
     from mobile_pointer.sweeps.engine import _task
     from mobile_pointer.sweeps.metrics import run_batch
 
@@ -150,8 +150,8 @@ def test_gains_only_rows_are_the_designed_gains(tmp_path: Path) -> None:
     rows = run_batch([_task(c, spec) for c in expand_cases(spec)])
     for row, horizon in zip(rows, (0.5, 2.0), strict=True):
         report = gain_report(load_scenario({"gains": {"horizon": horizon}}))
-        assert row["kp.pan"] == report["optimal"]["pan"]["kp"]
-        assert row["kv.tilt"] == report["optimal"]["tilt"]["kv"]
+        assert row["kp.pan"] == report.optimal.pan.kp
+        assert row["kv.tilt"] == report.optimal.tilt.kv
     assert rows[0]["kp.pan"] != rows[1]["kp.pan"]
     assert all(row["error"] is None for row in rows)
     json.dumps(rows)

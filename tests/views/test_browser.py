@@ -28,7 +28,8 @@ from support.browser import chromium, require_chromium
 import mobile_pointer as mp
 from mobile_pointer.robot import default_urdf_path
 from mobile_pointer.robot.spec import example_robot_data_share
-from mobile_pointer.simulation import PointingSimulation, resolve_scenario
+from mobile_pointer.scenario import resolve_scenario
+from mobile_pointer.simulation import PointingSimulation
 from mobile_pointer.views.scene import LINK_JOINTS, ROOT
 
 pytestmark = pytest.mark.browser

@@ -30,7 +30,7 @@ def test_torques_figure_draws_applied_torque_and_the_limits(noisy_limited, robot
     np.testing.assert_array_equal(
         applied.get_ydata(), noisy_limited.columns["tau_pan_applied"]
     )
-    effort = robot.arm_limits["pan"].effort
+    effort = robot.arm_limits.pan.effort
     assert sorted(line.get_ydata()[0] for line in limits) == [-effort, effort]
 
 

@@ -10,8 +10,10 @@ import xml.etree.ElementTree as ET
 import numpy as np
 import pytest
 
+from mobile_pointer.results import write_csv
 from mobile_pointer.robot import default_urdf_path
-from mobile_pointer.simulation import PointingSimulation, resolve_scenario, write_csv
+from mobile_pointer.scenario import resolve_scenario
+from mobile_pointer.simulation import PointingSimulation
 from mobile_pointer.views import FIGURES, draw_figures
 from mobile_pointer.views.plots import EARLY
 

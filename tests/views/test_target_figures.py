@@ -8,7 +8,9 @@ import io
 import numpy as np
 import pytest
 
-from mobile_pointer.simulation import PointingSimulation, resolve_scenario, write_csv
+from mobile_pointer.results import write_csv
+from mobile_pointer.scenario import resolve_scenario
+from mobile_pointer.simulation import PointingSimulation
 from mobile_pointer.views import draw_figures
 
 START, VELOCITY = (40.0, 30.0, 10.0), (-3.0, 2.0, 0.5)  # [m], [m/s]

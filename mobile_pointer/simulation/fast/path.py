@@ -26,6 +26,7 @@ from ...motion import (
     WaypointTarget,
     WheelDrive,
 )
+from ...robot import PaperRobot
 from ..closed_loop import saturate_pair
 from ..conditions import Sensors
 from ..parts import LoopParts
@@ -101,10 +102,11 @@ class FastPath:
         """The run, compiled (``IntegrationPath.run``)."""
         sc = parts.scenario
         robot = parts.robot
+        assert isinstance(robot, PaperRobot)  # require_covered refuses the others
         table = loop_table(
             parts.platform,
             parts.target,
-            robot.parameters.pivot_height,
+            robot.pivot_height,
             schedule.at(0.0),
             parts.limits,
             parts.torque_limits,

@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 from mobile_pointer.errors import ScenarioError, ScenarioFileError
-from mobile_pointer.simulation import load_scenario, resolve_scenario
-from mobile_pointer.simulation.schema import MAX_SCENARIO_BYTES
+from mobile_pointer.files import MAX_CONFIG_BYTES as MAX_SCENARIO_BYTES
+from mobile_pointer.scenario import load_scenario, resolve_scenario
 
 HUGE = "1" + "0" * 400  # an integer beyond the float range (about 1.8e308)
 
@@ -136,7 +136,7 @@ def test_file_at_the_size_limit_is_read(tmp_path):
 
 def _gain_ends():
     """Every [gains.<joint>] key at both ends of its schema range."""
-    from mobile_pointer.simulation.schema import JointGainsConfig
+    from mobile_pointer.scenario.schema import JointGainsConfig
 
     for joint in ("pan", "tilt"):
         for f in dataclasses.fields(JointGainsConfig):
@@ -149,7 +149,7 @@ def _gain_ends():
 def test_every_documented_gain_range_end_has_optimal_gains(horizon):
     """Issue 10, item 6: e_rate_max = 1e-6 and e_max = 10 were refused."""
     from mobile_pointer.control import critically_damped_cost
-    from mobile_pointer.simulation import design_gains, gain_weights
+    from mobile_pointer.scenario import design_gains, gain_weights
 
     for joint, name, value in _gain_ends():
         scenario = resolve_scenario(
@@ -175,7 +175,7 @@ def test_rk45_cost_estimate_matches_a_stiff_run(robot):
     """The estimate from the fastest pole against the integrator's count."""
     import mobile_pointer as mp
     from mobile_pointer.control import riccati_gains
-    from mobile_pointer.simulation import design_gains
+    from mobile_pointer.scenario import design_gains, gain_weights
     from mobile_pointer.simulation.runner import rk45_estimate
 
     scenario = resolve_scenario(
@@ -186,7 +186,7 @@ def test_rk45_cost_estimate_matches_a_stiff_run(robot):
     )
     pole, estimate = rk45_estimate(design_gains(scenario, "riccati"), 1.0)
     # Independent: the closed form K_v of the LQR, and its fast root.
-    w = mp.simulation.gain_weights(scenario, "pan")
+    w = gain_weights(scenario, "pan")
     kv = riccati_gains(w).kv
     kp = riccati_gains(w).kp
     assert pole == pytest.approx((kv + (kv * kv - 4 * kp) ** 0.5) / 2, rel=1e-12)

@@ -2,8 +2,8 @@
 
 Defaults are the paper's Section 5 with our documented choices;
 ``examples/paper.toml`` shows and explains every key. Each key's bound is
-written once, in its :func:`~mobile_pointer.simulation.fields.key`, and the
-error messages are made from it.
+written once, in its :func:`~mobile_pointer.keys.key`, and the error
+messages are made from it.
 """
 
 from __future__ import annotations
@@ -14,33 +14,35 @@ import hashlib
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Protocol
+from typing import Any, Literal, Protocol, get_args
 
-from ..control import GAIN_SETS
-from ..dynamics import DYNAMICS_METHODS
+from ..control import GAIN_SETS, GainSet
+from ..dynamics import DYNAMICS_METHODS, DynamicsMethod
+from ..keys import Bound, Choice, Real, Reals, key
 from ..motion import MAX_TIME, PlatformTrajectory, TargetTrajectory
 from ..motion.tables import MAX_TABLE_BYTES
-from .conditions_schema import (
+from ..values import ARM_JOINTS
+from .conditions import (
     ActuatorsConfig,
     ControllerConfig,
     DisturbanceConfig,
     ModelErrorConfig,
     SensorsConfig,
 )
-from .fields import Bound, Choice, Real, Reals, key
-from .motion_schema import PlatformConfig, RobotConfig, TargetConfig
+from .motion import PlatformConfig, RobotConfig, TargetConfig
 
 __all__ = [
     "GAIN_CHOICES",
     "MAX_FRAMES",
     "MAX_RHS_EVALUATIONS",
     "MAX_SAMPLES",
-    "MAX_SCENARIO_BYTES",
     "METHODS",
     "AnimationConfig",
     "ArmConfig",
+    "GainChoice",
     "GainsConfig",
     "JointGainsConfig",
+    "Method",
     "PlatformConfig",
     "RobotConfig",
     "Scenario",
@@ -48,19 +50,20 @@ __all__ = [
     "TargetConfig",
 ]
 
-#: Values of ``simulation.gains`` (and of ``--gains``).
-GAIN_CHOICES = (*GAIN_SETS, "both", "all")
+#: What ``simulation.gains`` (and ``--gains``) asks for: one gain set, the
+#: paper's two (``both``) or all three.
+GainChoice = Literal["optimal", "riccati", "riccati_finite", "both", "all"]
+GAIN_CHOICES: tuple[GainChoice, ...] = get_args(GainChoice)
 #: Most output samples (CSV rows) and recording frames of a run.
 MAX_SAMPLES = 1_000_000
 MAX_FRAMES = 15_000  # about 10 MB of animation.html
 #: Integrators of ``simulation.method``: Dormand-Prince (the paper's
 #: default), or an implicit one for stiff loops.
-METHODS = ("RK45", "RK45-fast", "Radau", "LSODA")
+Method = Literal["RK45", "RK45-fast", "Radau", "LSODA"]
+METHODS: tuple[Method, ...] = get_args(Method)
 #: Most right-hand sides an RK45 run may be estimated to need (about 10 s);
 #: past it the run is refused before it starts, pointing at Radau or LSODA.
 MAX_RHS_EVALUATIONS = 200_000
-#: Largest scenario file read [bytes] (the paper's is under 4 kB).
-MAX_SCENARIO_BYTES = 1_000_000
 
 # Bounds keep every derived quantity finite (Q = weight / tolerance^2, the
 # Riccati solution, the integrator's steps): far beyond any real robot.
@@ -68,7 +71,6 @@ _DISTANCE = Bound(0.0, 1e6, "m", magnitude=True)
 _ANGLE = Bound(0.0, 1000.0, "rad", magnitude=True)
 _ARM_RATE = Bound(0.0, 100.0, "rad/s", magnitude=True)
 _WEIGHT = Real(Bound(1e-6, 1e6))
-_ARM = ("pan", "tilt")
 
 
 class Wheels(Protocol):
@@ -90,12 +92,12 @@ class ArmConfig:
     """``[arm]``: the arm's initial state and the controller's model."""
 
     initial_position: tuple[float, ...] = key(
-        (0.0, 0.0), Reals(_ANGLE, _ARM), "pan and tilt at t = 0 [rad]"
+        (0.0, 0.0), Reals(_ANGLE, ARM_JOINTS), "pan and tilt at t = 0 [rad]"
     )
     initial_velocity: tuple[float, ...] = key(
-        (0.0, 0.0), Reals(_ARM_RATE, _ARM), "pan and tilt rates at t = 0 [rad/s]"
+        (0.0, 0.0), Reals(_ARM_RATE, ARM_JOINTS), "pan and tilt rates at t = 0 [rad/s]"
     )
-    controller_model: str = key(
+    controller_model: DynamicsMethod = key(
         "pinocchio", Choice(DYNAMICS_METHODS), "the controller's M_M and h_M"
     )
 
@@ -120,12 +122,12 @@ class GainsConfig:
     horizon: float = key(1.0, Real(Bound(0.01, MAX_TIME, "s")), "t_f [s]")
     design_initial_error: tuple[float, ...] = key(
         (math.pi, math.pi),
-        Reals(Bound(1e-6, 10.0, "rad", magnitude=True, zero=True), _ARM),
+        Reals(Bound(1e-6, 10.0, "rad", magnitude=True, zero=True), ARM_JOINTS),
         "e0 the optimal gains are designed for [rad]",
     )
     design_initial_error_rate: tuple[float, ...] = key(
         (0.0, 0.0),
-        Reals(Bound(1e-6, 100.0, "rad/s", magnitude=True, zero=True), _ARM),
+        Reals(Bound(1e-6, 100.0, "rad/s", magnitude=True, zero=True), ARM_JOINTS),
         "de0 the optimal gains are designed for [rad/s]",
     )
     pan: JointGainsConfig = field(default_factory=JointGainsConfig)
@@ -138,9 +140,9 @@ class GainsConfig:
 class SimulationConfig:
     """``[simulation]``: what to run, for how long, how accurately."""
 
-    gains: str = key("both", Choice(GAIN_CHOICES), "gain sets to simulate")
+    gains: GainChoice = key("both", Choice(GAIN_CHOICES), "gain sets to simulate")
     duration: float = key(10.0, Real(Bound(0.01, MAX_TIME, "s")), "simulated time [s]")
-    method: str = key(
+    method: Method = key(
         "RK45",
         Choice(METHODS),
         "integrator (RK45: Dormand-Prince, the paper; RK45-fast: the same, compiled)",
@@ -156,7 +158,7 @@ class SimulationConfig:
 class AnimationConfig:
     """``[animation]``: the recording."""
 
-    gains: str = key("optimal", Choice(GAIN_SETS), "gain set shown")
+    gains: GainSet = key("optimal", Choice(GAIN_SETS), "gain set shown")
     frame_rate: float = key(
         25.0, Real(Bound(1.0, 60.0, "frames/s")), "recording frame rate"
     )
@@ -196,10 +198,14 @@ class Scenario:
     disturbance: DisturbanceConfig = field(default_factory=DisturbanceConfig)
     source: str | None = field(default=None, compare=False)
 
-    def gain_sets(self) -> tuple[str, ...]:
+    def gain_sets(self) -> tuple[GainSet, ...]:
         """The gain sets to simulate, from ``simulation.gains``."""
         choice = self.simulation.gains
-        return {"both": ("optimal", "riccati"), "all": GAIN_SETS}.get(choice, (choice,))
+        if choice == "both":
+            return ("optimal", "riccati")
+        if choice == "all":
+            return GAIN_SETS
+        return (choice,)
 
     @property
     def base_dir(self) -> Path:

@@ -10,8 +10,8 @@ from pathlib import Path
 import pytest
 
 import mobile_pointer as mp
-from mobile_pointer.simulation import Scenario, load_scenario, resolve_scenario
-from mobile_pointer.simulation.fields import Real, Reals
+from mobile_pointer.keys import Real, Reals
+from mobile_pointer.scenario import Scenario, load_scenario, resolve_scenario
 
 EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "paper.toml"
 
@@ -209,7 +209,7 @@ def test_resolved_scenario_round_trips_through_its_dictionary():
     ],
 )
 def test_output_limits_name_the_key(data, key, valid):
-    from mobile_pointer.simulation import require_output_limits
+    from mobile_pointer.scenario import require_output_limits
 
     scenario = resolve_scenario(data)  # a valid scenario: `gains` may use it
     with pytest.raises(mp.ScenarioError) as info:

@@ -7,72 +7,17 @@ valid range (made from the key's bound), before anything runs.
 
 from __future__ import annotations
 
-import dataclasses
-import json
-import os
-import re
-import stat
-import sys
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
 from ..errors import InvalidInputError, ScenarioError, ScenarioFileError
-from .conditions_schema import check_conditions
-from .fields import Spec
-from .schema import MAX_FRAMES, MAX_SAMPLES, MAX_SCENARIO_BYTES, Scenario
+from ..files import read_toml
+from ..keys import resolve_section
+from .conditions import check_conditions
+from .schema import MAX_FRAMES, MAX_SAMPLES, Scenario
 
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover
-    import tomli as tomllib
-
-__all__ = ["load_scenario", "require_output_limits"]
-
-
-_BARE_KEY = re.compile(r"[A-Za-z0-9_-]+")
-
-
-def _key_text(name: str) -> str:
-    """A key as TOML writes it: quoted unless bare (``"gains.pan"`` is one key)."""
-    if _BARE_KEY.fullmatch(name):
-        return name
-    text = json.dumps(name)
-    return text if len(text) <= 60 else f'{text[:40]}..." ({len(name)} characters)'
-
-
-def _section_fields(section: Any) -> dict[str, dataclasses.Field]:
-    return {f.name: f for f in dataclasses.fields(section) if f.name != "source"}
-
-
-def _resolve_section(default: Any, table: Mapping[str, Any], prefix: str) -> Any:
-    """``default`` with the keys of ``table`` checked and put in."""
-    known = _section_fields(default)
-    changes: dict[str, Any] = {}
-    for name, value in table.items():
-        dotted = f"{prefix}{_key_text(name)}"
-        spec_field = known.get(name)
-        if spec_field is None:
-            raise ScenarioError(
-                dotted,
-                value,
-                f"a known key; valid here: {sorted(known)}",
-                "unknown key",
-            )
-        spec: Spec | None = spec_field.metadata.get("spec")
-        if spec is None:  # a sub-section
-            if not isinstance(value, Mapping):
-                keys = sorted(_section_fields(getattr(default, name)))
-                raise ScenarioError(dotted, value, f"a table of keys {keys}")
-            changes[name] = _resolve_section(
-                getattr(default, name), value, f"{dotted}."
-            )
-            continue
-        converted, reason = spec.convert(value)
-        if reason:
-            raise ScenarioError(dotted, value, spec.describe(), reason)
-        changes[name] = converted
-    return dataclasses.replace(default, **changes)
+__all__ = ["load_scenario", "require_output_limits", "resolve_scenario"]
 
 
 def resolve_scenario(data: Mapping[str, Any], source: str | None = None) -> Scenario:
@@ -88,7 +33,7 @@ def resolve_scenario(data: Mapping[str, Any], source: str | None = None) -> Scen
     Raises:
         ScenarioError: For an unknown key, a wrong type or a bad value.
     """
-    scenario = _resolve_section(Scenario(source=source), data, "")
+    scenario = resolve_section(Scenario(source=source), data, "", ScenarioError)
     _cross_checks(scenario)
     return scenario
 
@@ -198,35 +143,6 @@ def require_output_limits(scenario: Scenario, animation: bool = True) -> None:
             )
 
 
-def _read_scenario_file(path: Path) -> str:
-    """The text of a scenario file: a regular file of at most MAX_SCENARIO_BYTES.
-
-    The type and size are checked before anything is read, so a device
-    (``/dev/zero``) or a FIFO is refused instead of read without end.
-
-    Raises:
-        ScenarioFileError: For a special file or one that is too large.
-        OSError: If it cannot be opened or read.
-    """
-    valid = f"a regular TOML file of at most {MAX_SCENARIO_BYTES} bytes"
-    info = os.stat(path)  # follows symlinks; never blocks, unlike open()
-    if not stat.S_ISREG(info.st_mode):
-        kind = "a directory" if stat.S_ISDIR(info.st_mode) else "not a regular file"
-        raise ScenarioFileError("scenario file", str(path), valid, kind)
-    if info.st_size > MAX_SCENARIO_BYTES:
-        raise ScenarioFileError(
-            "scenario file", str(path), valid, f"{info.st_size} bytes"
-        )
-    fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
-    with os.fdopen(fd, "rb") as handle:
-        if not stat.S_ISREG(os.fstat(handle.fileno()).st_mode):  # replaced since
-            raise ScenarioFileError("scenario file", str(path), valid, "not a file")
-        raw = handle.read(MAX_SCENARIO_BYTES + 1)
-    if len(raw) > MAX_SCENARIO_BYTES:  # grew since the check
-        raise ScenarioFileError("scenario file", str(path), valid, "too large")
-    return raw.decode("utf-8")
-
-
 def load_scenario(source: str | Path | Mapping[str, Any] | None = None) -> Scenario:
     """A scenario from a TOML file, a mapping, or the paper's (None).
 
@@ -245,25 +161,6 @@ def load_scenario(source: str | Path | Mapping[str, Any] | None = None) -> Scena
     if isinstance(source, Mapping):
         return resolve_scenario(source)
     path = Path(source)
-    try:
-        data = tomllib.loads(_read_scenario_file(path))
-    except FileNotFoundError:
-        raise ScenarioFileError(
-            "scenario file", str(path), "an existing TOML file"
-        ) from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise ScenarioFileError(
-            "scenario file", str(path), "a readable UTF-8 file", str(exc)
-        ) from None
-    except tomllib.TOMLDecodeError as exc:
-        raise ScenarioFileError(
-            "scenario file", str(path), "valid TOML", str(exc)
-        ) from None
-    except RecursionError:  # arrays or inline tables nested thousands deep
-        raise ScenarioFileError(
-            "scenario file",
-            str(path),
-            "valid TOML of reasonable depth",
-            "arrays or tables nested too deeply to parse",
-        ) from None
-    return resolve_scenario(data, str(path))
+    return resolve_scenario(
+        read_toml(path, "scenario file", error=ScenarioFileError), str(path)
+    )

@@ -1,4 +1,4 @@
-"""Scenario sections for real-world conditions (issue 11).
+"""Scenario sections for real-world conditions (``docs/robustness.md``).
 
 ``[actuators]``, ``[controller]``, ``[sensors]``, ``[model_error]`` and
 ``[disturbance]``. Every default is the paper's ideal case (unlimited torque,
@@ -9,45 +9,27 @@ scenario without these sections runs exactly the paper's closed loop.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import Literal, get_args
 
-from ..control import CONTROL_LAWS
+from ..control import CONTROL_LAWS, ControlLaw
 from ..errors import ScenarioError
-from .fields import Bound, Choice, Real, Reals, Spec, _number, key
+from ..keys import Bound, Choice, Integer, Real, Reals, key
+from ..values import ARM_JOINTS
 
 __all__ = [
     "ACTUATOR_LIMITS",
+    "ActuatorLimits",
     "ActuatorsConfig",
     "ControllerConfig",
     "DisturbanceConfig",
-    "Integer",
     "ModelErrorConfig",
     "SensorsConfig",
     "check_conditions",
 ]
 
 #: Values of ``actuators.limits``.
-ACTUATOR_LIMITS = ("none", "urdf")
-_ARM = ("pan", "tilt")
-
-
-@dataclass(frozen=True)
-class Integer(Spec):
-    """One whole number within a :class:`Bound` (a TOML integer)."""
-
-    bound: Bound
-
-    def describe(self) -> str:  # noqa: D102
-        return f"an integer {self.bound.describe()}"
-
-    def convert(self, value: Any) -> tuple[Any, str]:  # noqa: D102
-        if isinstance(value, bool) or not isinstance(value, int):
-            return None, "not an integer" if _number(value) is not None else (
-                "not a number"
-            )
-        if not self.bound.holds(float(value)):
-            return None, "out of range"
-        return value, ""
+ActuatorLimits = Literal["none", "urdf"]
+ACTUATOR_LIMITS: tuple[ActuatorLimits, ...] = get_args(ActuatorLimits)
 
 
 _SCALE = Bound(0.1, 10.0)
@@ -57,7 +39,7 @@ _SCALE = Bound(0.1, 10.0)
 class ActuatorsConfig:
     """``[actuators]``: torque limits."""
 
-    limits: str = key(
+    limits: ActuatorLimits = key(
         "none",
         Choice(ACTUATOR_LIMITS),
         "'none' (the paper) or 'urdf' (saturate at the URDF effort limits)",
@@ -68,7 +50,7 @@ class ActuatorsConfig:
 class ControllerConfig:
     """``[controller]``: control law, rate and latency."""
 
-    law: str = key("computed_torque", Choice(CONTROL_LAWS), "control law")
+    law: ControlLaw = key("computed_torque", Choice(CONTROL_LAWS), "control law")
     rate: float = key(
         0.0,
         Real(Bound(1.0, 100_000.0, "Hz", zero=True)),
@@ -101,10 +83,10 @@ class ModelErrorConfig:
     """``[model_error]``: the controller's model against the plant."""
 
     mass_scale: tuple[float, ...] = key(
-        (1.0, 1.0), Reals(_SCALE, _ARM), "controller's link masses / URDF"
+        (1.0, 1.0), Reals(_SCALE, ARM_JOINTS), "controller's link masses / URDF"
     )
     inertia_scale: tuple[float, ...] = key(
-        (1.0, 1.0), Reals(_SCALE, _ARM), "controller's link inertias / URDF"
+        (1.0, 1.0), Reals(_SCALE, ARM_JOINTS), "controller's link inertias / URDF"
     )
     payload_mass: float = key(
         0.0, Real(Bound(0.0, 20.0, "kg")), "point mass on the plant's arm [kg]"

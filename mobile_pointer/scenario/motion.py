@@ -10,7 +10,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Literal, get_args
 
+from ..keys import Bound, Choice, Real, Reals, Rows, Text, key
 from ..motion import (
     MAX_SIDE_SLIP,
     MAX_TIME,
@@ -28,20 +30,23 @@ from ..motion import (
     default_wheel_speed_profile,
     target_from_csv,
 )
-from .fields import Bound, Choice, Real, Reals, Rows, Text, key
 
 __all__ = [
     "PLATFORM_KINDS",
     "TARGET_KINDS",
     "PlatformConfig",
+    "PlatformKind",
     "RobotConfig",
     "TargetConfig",
+    "TargetKind",
 ]
 
 #: Values of ``target.kind``.
-TARGET_KINDS = ("fixed", "velocity", "orbit", "waypoints", "csv")
+TargetKind = Literal["fixed", "velocity", "orbit", "waypoints", "csv"]
+TARGET_KINDS: tuple[TargetKind, ...] = get_args(TargetKind)
 #: Values of ``platform.kind``.
-PLATFORM_KINDS = ("wheel_speeds", "waypoints", "csv")
+PlatformKind = Literal["wheel_speeds", "waypoints", "csv"]
+PLATFORM_KINDS: tuple[PlatformKind, ...] = get_args(PlatformKind)
 _DISTANCE = Bound(0.0, 1e6, "m", magnitude=True)
 _ANGLE = Bound(0.0, 1000.0, "rad", magnitude=True)
 _WHEEL_SPEED = Bound(0.0, 1000.0, "rad/s", magnitude=True)
@@ -70,7 +75,7 @@ class RobotConfig:
 class TargetConfig:
     """``[target]``: what the arm points at, fixed or moving."""
 
-    kind: str = key("fixed", Choice(TARGET_KINDS), "how the target moves")
+    kind: TargetKind = key("fixed", Choice(TARGET_KINDS), "how the target moves")
     position: tuple[float, ...] = key(
         (100.0, 100.0, 10.0),
         Reals(_DISTANCE, ("x", "y", "z")),
@@ -124,7 +129,9 @@ class TargetConfig:
 class PlatformConfig:
     """``[platform]``: the prescribed motion."""
 
-    kind: str = key("wheel_speeds", Choice(PLATFORM_KINDS), "how the platform moves")
+    kind: PlatformKind = key(
+        "wheel_speeds", Choice(PLATFORM_KINDS), "how the platform moves"
+    )
     initial_pose: tuple[float, ...] = key(
         (0.0, 0.0, 0.0),
         Reals((_DISTANCE, _DISTANCE, _ANGLE), ("x", "y", "heading")),

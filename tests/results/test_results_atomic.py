@@ -10,16 +10,17 @@ import sys
 from pathlib import Path
 
 import pytest
+from mobile_pointer.results.folder import FAULT_ENV, FAULT_STEPS
 
-from mobile_pointer.simulation import folder, write_results
-from mobile_pointer.simulation.folder import FAULT_ENV, FAULT_STEPS
+from mobile_pointer.results import write_results
+from mobile_pointer.results import folder
 
 # A writer whose file names and contents depend on its tag, so a mix of two
 # sets shows: "old" writes trajectory_riccati.csv, "new" trajectory_optimal.csv.
 WRITER = """
 import sys
 from pathlib import Path
-from mobile_pointer.simulation import write_results
+from mobile_pointer.results import write_results
 
 out, tag = Path(sys.argv[1]), sys.argv[2]
 names = {

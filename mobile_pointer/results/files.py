@@ -3,7 +3,7 @@
 The new set is written into a staging folder beside the output folder
 (``.<name>.partial-<pid>-XXXX``); once complete, the two are swapped in one
 step, so at every instant a reader sees either the complete old set or the
-complete new one (:mod:`~mobile_pointer.simulation.folder`). The output
+complete new one (:mod:`~mobile_pointer.results.folder`). The output
 folder is checked before any work starts (:func:`check_output_folder`).
 """
 
@@ -16,37 +16,10 @@ from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-from ..robot import ARM_JOINTS
+from ..simulation import CSV_COLUMNS, Run
 from .folder import check_output_folder, inject_fault, new_staging, swap_into_place
-from .run import Run
-from .samples import CSV_COLUMNS
 
-__all__ = ["check_output_folder", "summary_document", "write_csv", "write_results"]
-
-
-def summary_document(
-    scenario_dict: dict[str, Any], runs: Mapping[str, Run]
-) -> dict[str, Any]:
-    """The ``summary.json`` document (see the design notes, section 3)."""
-    document: dict[str, Any] = {
-        "scenario": scenario_dict,
-        "runs": {name: run.summary() for name, run in runs.items()},
-    }
-    if "optimal" in runs and "riccati" in runs:
-        optimal, riccati = runs["optimal"].summary(), runs["riccati"].summary()
-        document["comparison"] = {
-            f"{key}_ratio_riccati_to_optimal": {
-                joint: _ratio(riccati[key][joint], optimal[key][joint])
-                for joint in ARM_JOINTS
-            }
-            for key in ("initial_torque", "peak_torque")
-        }
-    return document
-
-
-def _ratio(numerator: float, denominator: float) -> float | None:
-    """|numerator / denominator|, or None (JSON null) for a zero denominator."""
-    return abs(numerator / denominator) if denominator != 0.0 else None
+__all__ = ["check_output_folder", "write_csv", "write_results"]
 
 
 def write_csv(run: Run, path: Path) -> None:

@@ -1,21 +1,46 @@
-"""Scenario keys: one bound per key, which both checks and explains a value.
+"""Keys of a configuration file: one bound per key, which checks and explains.
 
-A section of a scenario is a frozen dataclass whose fields carry a
-:class:`Spec` in their metadata (:func:`key`). The spec converts the TOML
-value, checks it, and writes the "expected ..." part of the error message
-from the same numbers, so a range is written once.
+A section of a scenario, a robot config or a sweep file is a frozen
+dataclass whose fields carry a :class:`Spec` in their metadata (:func:`key`).
+The spec converts the TOML value, checks it, and writes the "expected ..."
+part of the error message from the same numbers, so a range is written
+once. :func:`resolve_section` puts a parsed table into a section, naming the
+dotted key of the first bad value; :func:`leaf_keys` lists every key of a
+section tree with its spec and default.
 """
 
 from __future__ import annotations
 
+import dataclasses
+import json
 import math
-from collections.abc import Sequence
+import re
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, TypeVar
 
-from ..errors import abbreviate
+from .errors import InvalidInputError, abbreviate
 
-__all__ = ["Bound", "Choice", "Real", "Reals", "Rows", "Spec", "Text", "key"]
+__all__ = [
+    "Bound",
+    "Choice",
+    "Flag",
+    "Integer",
+    "Names",
+    "NumberTable",
+    "OptionalReal",
+    "Real",
+    "Reals",
+    "Rows",
+    "Spec",
+    "Text",
+    "key",
+    "key_text",
+    "leaf_keys",
+    "resolve_section",
+]
+
+S = TypeVar("S")
 
 
 @dataclass(frozen=True)
@@ -222,8 +247,97 @@ class Rows(Spec):
         return tuple(rows), ""
 
 
+@dataclass(frozen=True)
+class Integer(Spec):
+    """One whole number within a :class:`Bound` (a TOML integer)."""
+
+    bound: Bound
+
+    def describe(self) -> str:  # noqa: D102
+        return f"an integer {self.bound.describe()}"
+
+    def convert(self, value: Any) -> tuple[Any, str]:  # noqa: D102
+        if isinstance(value, bool) or not isinstance(value, int):
+            return None, "not an integer" if _number(value) is not None else (
+                "not a number"
+            )
+        if not self.bound.holds(float(value)):
+            return None, "out of range"
+        return value, ""
+
+
+@dataclass(frozen=True)
+class OptionalReal(Spec):
+    """A number within a :class:`Bound`, or nothing (the key left out)."""
+
+    bound: Bound
+    unset: str
+
+    def describe(self) -> str:  # noqa: D102
+        return f"a number {self.bound.describe()} (left out: {self.unset})"
+
+    def convert(self, value: Any) -> tuple[Any, str]:  # noqa: D102
+        return Real(self.bound).convert(value)
+
+
+@dataclass(frozen=True)
+class Flag(Spec):
+    """``true`` or ``false``."""
+
+    def describe(self) -> str:  # noqa: D102
+        return "true or false"
+
+    def convert(self, value: Any) -> tuple[Any, str]:  # noqa: D102
+        if not isinstance(value, bool):
+            return None, "not true or false"
+        return value, ""
+
+
+@dataclass(frozen=True)
+class Names(Spec):
+    """A list of names (strings), of one of the allowed counts."""
+
+    what: str
+    counts: tuple[int, ...]
+
+    def describe(self) -> str:  # noqa: D102
+        counts = " or ".join(str(c) for c in self.counts)
+        return f"a list of {counts} {self.what}"
+
+    def convert(self, value: Any) -> tuple[Any, str]:  # noqa: D102
+        if not isinstance(value, Sequence) or isinstance(value, str):
+            return None, "not a list"
+        if len(value) not in self.counts:
+            return None, f"{len(value)} names"
+        if not all(isinstance(v, str) and v for v in value):
+            return None, "not all non-empty strings"
+        return tuple(value), ""
+
+
+@dataclass(frozen=True)
+class NumberTable(Spec):
+    """A table of names, each with a number within a :class:`Bound`."""
+
+    what: str
+    bound: Bound
+
+    def describe(self) -> str:  # noqa: D102
+        return f"a table of {self.what} = number {self.bound.describe()}"
+
+    def convert(self, value: Any) -> tuple[Any, str]:  # noqa: D102
+        if not isinstance(value, Mapping):
+            return None, "not a table"
+        out = {}
+        for name, item in value.items():
+            converted, reason = Real(self.bound).convert(item)
+            if reason:
+                return None, f"{name} = {abbreviate(item, 40)}: {reason}"
+            out[str(name)] = converted
+        return dict(sorted(out.items())), ""
+
+
 def key(default: Any, spec: Spec, doc: str = "") -> Any:
-    """A dataclass field that is a scenario key.
+    """A dataclass field that is a key of a configuration file.
 
     Args:
         default: The paper's value (immutable: tuples for lists).
@@ -234,3 +348,79 @@ def key(default: Any, spec: Spec, doc: str = "") -> Any:
         The ``dataclasses.field``.
     """
     return field(default=default, metadata={"spec": spec, "doc": doc})
+
+
+_BARE_KEY = re.compile(r"[A-Za-z0-9_-]+")
+
+
+def key_text(name: str) -> str:
+    """A key as TOML writes it: quoted unless bare (``"gains.pan"`` is one key)."""
+    if _BARE_KEY.fullmatch(name):
+        return name
+    text = json.dumps(name)
+    return text if len(text) <= 60 else f'{text[:40]}..." ({len(name)} characters)'
+
+
+def _section_fields(section: Any) -> dict[str, dataclasses.Field[Any]]:
+    return {
+        f.name: f for f in dataclasses.fields(section) if f.init and f.name != "source"
+    }
+
+
+def resolve_section(
+    default: S,
+    table: Mapping[str, Any],
+    prefix: str = "",
+    error: type[InvalidInputError] = InvalidInputError,
+) -> S:
+    """``default`` (a section dataclass) with the keys of ``table`` put in.
+
+    Args:
+        default: The section with every default.
+        table: Parsed keys and values (sub-tables for sub-sections).
+        prefix: The dotted name of the section, for messages (``"gains."``).
+        error: The error to raise.
+
+    Raises:
+        InvalidInputError: Of type ``error``, for an unknown key, a wrong type
+            or a bad value, naming the dotted key and the valid values.
+    """
+    known = _section_fields(default)
+    changes: dict[str, Any] = {}
+    for name, value in table.items():
+        dotted = f"{prefix}{key_text(name)}"
+        spec_field = known.get(name)
+        if spec_field is None:
+            raise error(
+                dotted,
+                value,
+                f"a known key; valid here: {sorted(known)}",
+                "unknown key",
+            )
+        spec: Spec | None = spec_field.metadata.get("spec")
+        if spec is None:  # a sub-section
+            if not isinstance(value, Mapping):
+                keys = sorted(_section_fields(getattr(default, name)))
+                raise error(dotted, value, f"a table of keys {keys}")
+            changes[name] = resolve_section(
+                getattr(default, name), value, f"{dotted}.", error
+            )
+            continue
+        converted, reason = spec.convert(value)
+        if reason:
+            raise error(dotted, value, spec.describe(), reason)
+        changes[name] = converted
+    return dataclasses.replace(default, **changes)  # type: ignore[type-var]
+
+
+def leaf_keys(section: Any, prefix: str = "") -> dict[str, tuple[Spec, Any]]:
+    """Every key of a section tree: dotted name -> (spec, default value)."""
+    out: dict[str, tuple[Spec, Any]] = {}
+    for name, spec_field in _section_fields(section).items():
+        spec = spec_field.metadata.get("spec")
+        value = getattr(section, name)
+        if spec is None:
+            out.update(leaf_keys(value, f"{prefix}{name}."))
+        else:
+            out[f"{prefix}{name}"] = (spec, value)
+    return out
