@@ -89,7 +89,7 @@ def coupling_estimate(r: mp.Run) -> float:
         full = dyn(q, v, np.array([ax, ay, p.yaw_acceleration]))
         still = dyn(q, np.array([0.0, 0.0, 0.0, v[3], v[4]]), np.zeros(3))
         dh = np.linalg.solve(full.mass_matrix, full.bias - still.bias)
-        pan = (c["pan_acc_des"][k] + g.kv_pan * c["pan_rate_des"][k] + dh[0]) / g.kp_pan
+        pan = (c["pan_acc_des"][k] + g.pan.kv * c["pan_rate_des"][k] + dh[0]) / g.pan.kp
         peak = max(peak, abs(pan))
     return peak
 

@@ -10,7 +10,8 @@ below it): :mod:`~mobile_pointer.robot`, :mod:`~mobile_pointer.motion`,
 :mod:`~mobile_pointer.paper` checks the paper. Under them all:
 :mod:`~mobile_pointer.errors`, :mod:`~mobile_pointer.values` (the pan/tilt
 pair), :mod:`~mobile_pointer.keys` (configuration keys and their bounds) and
-:mod:`~mobile_pointer.files` (reading input files safely).
+:mod:`~mobile_pointer.files` (reading input files safely). ``docs/`` has the
+derivations, the errata, the robots, the motion and the studies.
 """
 
 from importlib.metadata import PackageNotFoundError, version
@@ -24,6 +25,7 @@ from .errors import (
     NonholonomicConstraintError,
     OutputFolderError,
     PointingSingularityError,
+    RobotConfigError,
     RobotDescriptionError,
     ScenarioError,
     ScenarioFileError,
@@ -64,6 +66,7 @@ __all__ = [
     "PointingReference",
     "PointingSingularityError",
     "Robot",
+    "RobotConfigError",
     "RobotDescriptionError",
     "RobotParameters",
     "Run",

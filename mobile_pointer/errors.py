@@ -17,6 +17,7 @@ __all__ = [
     "NonholonomicConstraintError",
     "OutputFolderError",
     "PointingSingularityError",
+    "RobotConfigError",
     "RobotDescriptionError",
     "ScenarioError",
     "ScenarioFileError",
@@ -91,6 +92,10 @@ class ScenarioFileError(ScenarioError):
 
     The command line reports it under the option that named the file.
     """
+
+
+class RobotConfigError(InvalidInputError):
+    """A robot config file holds an unknown key or a bad value (named)."""
 
 
 class SweepFileError(ScenarioError):

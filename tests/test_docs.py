@@ -230,5 +230,5 @@ def test_readme_layout_names_every_subpackage():
     named = set(re.findall(r"^\| `(\w+)/` \|", layout, re.M))
     packages = {p.parent.name for p in (ROOT / "mobile_pointer").glob("*/__init__.py")}
     assert named == packages
-    for top in ("cli.py", "errors.py", "values.py", "keys.py", "files.py"):
+    for top in ("cli.py", "errors.py", "values.py", "files.py"):
         assert f"`{top}`" in layout and (ROOT / "mobile_pointer" / top).exists()

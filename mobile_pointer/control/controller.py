@@ -15,6 +15,7 @@ import numpy as np
 from ..dynamics import ArmDynamics
 from ..errors import InvalidInputError
 from ..pointing import PointingReference, wrap_angle
+from ..values import Joints
 from .formulas import commanded_acceleration
 from .optimal import GainWeights, PDGains, critically_damped_gains
 from .riccati import FiniteHorizonGains, riccati_gains
@@ -63,20 +64,8 @@ def design_joint_gains(
     raise InvalidInputError("gains", name, f"one of {GAIN_SETS}")
 
 
-class GainValues(NamedTuple):
-    """Both joints' gains at one instant.
-
-    Attributes:
-        kp_pan: K_p of pan [1/s^2].
-        kv_pan: K_v of pan [1/s].
-        kp_tilt: K_p of tilt [1/s^2].
-        kv_tilt: K_v of tilt [1/s].
-    """
-
-    kp_pan: float
-    kv_pan: float
-    kp_tilt: float
-    kv_tilt: float
+#: Both joints' gains at one instant.
+GainValues = Joints[PDGains]
 
 
 class ArmCommand(NamedTuple):
@@ -114,9 +103,9 @@ class GainSchedule:
         self.time_varying = isinstance(pan, FiniteHorizonGains) or isinstance(
             tilt, FiniteHorizonGains
         )
-        self._constant = (
-            None if self.time_varying else GainValues(pan.kp, pan.kv, tilt.kp, tilt.kv)  # type: ignore[union-attr]
-        )
+        self._constant: GainValues | None = None
+        if isinstance(pan, PDGains) and isinstance(tilt, PDGains):
+            self._constant = Joints(pan, tilt)
 
     def at(self, t: float) -> GainValues:
         """Both joints' gains at time t [s]."""
@@ -126,7 +115,7 @@ class GainSchedule:
         tilt = (
             self.tilt.at(t) if isinstance(self.tilt, FiniteHorizonGains) else self.tilt
         )
-        return GainValues(pan.kp, pan.kv, tilt.kp, tilt.kv)
+        return Joints(pan, tilt)
 
 
 class ComputedTorqueController:
@@ -187,13 +176,13 @@ class ComputedTorqueController:
         pan_des, tilt_des, pan_rate_des, tilt_rate_des, pan_acc_des, tilt_acc_des = (
             reference
         )
-        kp_pan, kv_pan, kp_tilt, kv_tilt = gains
+        pan, tilt = gains
         pan_error = wrap_angle(q[3] - pan_des)
         tilt_error = q[4] - tilt_des
         pan_cmd = commanded_acceleration(
-            pan_acc_des, v[3], pan_rate_des, pan_error, kp_pan, kv_pan
+            pan_acc_des, v[3], pan_rate_des, pan_error, pan.kp, pan.kv
         )
         tilt_cmd = commanded_acceleration(
-            tilt_acc_des, v[4], tilt_rate_des, tilt_error, kp_tilt, kv_tilt
+            tilt_acc_des, v[4], tilt_rate_des, tilt_error, tilt.kp, tilt.kv
         )
         return pan_cmd, tilt_cmd, pan_error, tilt_error, v, platform_acceleration

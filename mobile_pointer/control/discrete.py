@@ -1,4 +1,4 @@
-"""A controller that runs at its own rate, with a latency (issue 11).
+"""A controller that runs at its own rate, with a latency (``docs/robustness.md``).
 
 One call of :meth:`DiscreteController.step` per tick: the arm measurements
 and the platform's state (as the robot knows them) in, the torques to apply
@@ -16,6 +16,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from ..errors import InvalidInputError
 from ..motion import PlatformState, motion_in_world
 from ..pointing import Pointing
 from .controller import ArmCommand
@@ -58,8 +59,8 @@ class DiscreteController:
         limits: ArmRange,
         latency_ticks: int = 0,
     ) -> None:
-        if latency_ticks < 0:
-            raise ValueError(f"latency_ticks = {latency_ticks}, expected >= 0")
+        if not isinstance(latency_ticks, int) or latency_ticks < 0:
+            raise InvalidInputError("latency_ticks", latency_ticks, "an integer >= 0")
         self.pointing = pointing
         self.law = law
         self.limits = limits

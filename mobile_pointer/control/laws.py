@@ -71,7 +71,7 @@ class SimplifiedLawController(ComputedTorqueController):
         reference: PointingReference,
     ) -> tuple[float, float, float, float, np.ndarray, np.ndarray]:
         """The model's platform stands still (zero velocity and acceleration)."""
-        kp_pan, kv_pan, kp_tilt, kv_tilt = gains
+        pan, tilt = gains
         pan_error = wrap_angle(q[3] - reference.pan)
         tilt_error = q[4] - reference.tilt
         model_v = self._v
@@ -82,10 +82,10 @@ class SimplifiedLawController(ComputedTorqueController):
         if self._fixed:
             model_v[3], model_v[4] = v[3], v[4]
         pan_cmd = commanded_acceleration(
-            0.0, v[3], pan_rate_des, pan_error, kp_pan, kv_pan
+            0.0, v[3], pan_rate_des, pan_error, pan.kp, pan.kv
         )
         tilt_cmd = commanded_acceleration(
-            0.0, v[4], tilt_rate_des, tilt_error, kp_tilt, kv_tilt
+            0.0, v[4], tilt_rate_des, tilt_error, tilt.kp, tilt.kv
         )
         return pan_cmd, tilt_cmd, pan_error, tilt_error, model_v, self._a
 

@@ -10,6 +10,8 @@ from collections.abc import Sequence
 import numpy as np
 import pinocchio as pin
 
+from ..values import ARM_JOINTS
+
 __all__ = ["scaled_arm_model", "with_payload"]
 
 
@@ -17,7 +19,7 @@ def scaled_arm_model(
     model: pin.Model,
     mass_scale: Sequence[float],
     inertia_scale: Sequence[float],
-    joints: Sequence[str] = ("pan", "tilt"),
+    joints: Sequence[str] = ARM_JOINTS,
 ) -> pin.Model:
     """A copy with the pan and tilt links' masses and inertias scaled.
 

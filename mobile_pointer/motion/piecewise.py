@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 from scipy.interpolate import PPoly
 
-from .formulas import cubic
+from .curve_formulas import cubic
 
 __all__ = ["PiecewiseCubic"]
 

@@ -16,13 +16,9 @@ from typing import NamedTuple
 import numpy as np
 
 from ..errors import InvalidInputError, require_finite
+from .curve_formulas import arc_position, hermite_sum, quintic_hermite_basis
 from .drives import Drive
-from .formulas import (
-    arc_position,
-    hermite_sum,
-    motion_in_world,
-    quintic_hermite_basis,
-)
+from .formulas import motion_in_world
 
 __all__ = ["PlatformState", "PlatformTrajectory"]
 

@@ -16,7 +16,7 @@ import numpy as np
 from scipy.interpolate import CubicSpline
 
 from ..errors import InvalidInputError, require_finite
-from .formulas import orbit_state, velocity_state
+from .curve_formulas import orbit_state, velocity_state
 from .piecewise import PiecewiseCubic
 from .tables import read_table
 

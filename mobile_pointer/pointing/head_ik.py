@@ -24,6 +24,7 @@ import pinocchio as pin
 from ..errors import PointingSingularityError
 from ..motion import FixedTarget, PlatformState, TargetTrajectory, motion_in_world
 from ..robot import Robot
+from ..values import Joints
 from .ik import PointingReference, wrap_angle
 
 __all__ = ["HeadPointingIK"]
@@ -77,7 +78,7 @@ class HeadPointingIK:
         first /= np.linalg.norm(first)
         self.across = np.vstack([first, _cross(self.axis, first)])
         self._pan_joint = self.model.getJointId(self.model.names[4])
-        self._last: tuple[float, float] | None = None
+        self._last: Joints[float] | None = None
         self._tilt_up = self._tilt_sign()
         self._q = np.zeros(5)
 
@@ -132,7 +133,7 @@ class HeadPointingIK:
                 continue
             q[3], q[4] = start
             if self._newton(q, target):
-                self._last = (float(q[3]), float(q[4]))
+                self._last = Joints(float(q[3]), float(q[4]))
                 return q
         self._last = None
         raise PointingSingularityError(

@@ -93,7 +93,7 @@ class PaperRobot(Robot):
                 str(self.urdf_path), f"Pinocchio cannot build it: {exc}"
             ) from None
         self.name = "paper"
-        self.arm_joints = Joints("pan", "tilt")
+        self.arm_joints = Joints(*ARM_JOINTS)  # the URDF names them so
         self.arm_limits = Joints(*(joint_limits(self.model, n) for n in ARM_JOINTS))
         self.data = self.model.createData()
         self.parameters = read_parameters(self.model, self.urdf)

@@ -11,22 +11,27 @@ posture of every other joint.
 
 from __future__ import annotations
 
-import sys
 import sysconfig
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
 
-from ..errors import RobotDescriptionError
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover
-    import tomli as tomllib
+from ..errors import RobotConfigError, RobotDescriptionError
+from ..files import read_toml
+from ..keys import (
+    Bound,
+    Choice,
+    Names,
+    NumberTable,
+    OptionalReal,
+    Text,
+    key,
+    resolve_section,
+)
 
 __all__ = [
     "CONFIGS",
     "ERD_PREFIX",
+    "RobotConfigFile",
     "RobotSpec",
     "example_robot_data_share",
     "load_spec",
@@ -44,20 +49,8 @@ _AXES = {
     "+z": (0.0, 0.0, 1.0),
     "-z": (0.0, 0.0, -1.0),
 }
-_KEYS = {
-    "name",
-    "urdf",
-    "pan_joint",
-    "tilt_joint",
-    "pointing_frame",
-    "pointing_axis",
-    "base_link",
-    "wheels",
-    "wheel_radius",
-    "track",
-    "posture",
-}
-_MAX_BYTES = 1_000_000
+_LENGTH = Bound(1e-4, 100.0, "m")
+_NAME = "a joint, link or frame name of the URDF"
 
 
 def example_robot_data_share() -> Path:
@@ -74,6 +67,42 @@ def example_robot_data_share() -> Path:
             "`pip install example-robot-data`",
         )
     return share
+
+
+@dataclass(frozen=True)
+class RobotConfigFile:
+    """The keys of a robot config file (``docs/robots.md``), each with its bound.
+
+    The keys without a default (an empty name) must be given.
+    """
+
+    name: str = key("", Text("a short name"), "the robot's name (default: the file's)")
+    urdf: str = key(
+        "", Text(f"a URDF file, or {ERD_PREFIX}<path> inside that package"), "required"
+    )
+    pan_joint: str = key("", Text(_NAME), "joint turning about the near vertical")
+    tilt_joint: str = key("", Text(_NAME), "joint tilting the pointing axis")
+    pointing_frame: str = key("", Text(_NAME), "frame whose axis points")
+    pointing_axis: str = key("+z", Choice(tuple(_AXES)), "that axis, in the frame")
+    base_link: str = key("", Text(_NAME), "the link put on the planar base")
+    wheels: tuple[str, ...] = key(
+        (), Names("joint names, [left, right]", (0, 2)), "the drive wheels"
+    )
+    wheel_radius: float | None = key(
+        None, OptionalReal(_LENGTH, "read from the wheels"), "R_w [m]"
+    )
+    track: float | None = key(
+        None, OptionalReal(_LENGTH, "read from the wheels"), "b [m]"
+    )
+    posture: tuple[tuple[str, float], ...] = key(
+        (),
+        NumberTable("joint", Bound(0.0, 1000.0, "rad or m", magnitude=True)),
+        "the held joints not at 0",
+    )
+
+
+#: Keys a robot config must give.
+REQUIRED = ("urdf", "pan_joint", "tilt_joint", "pointing_frame", "base_link")
 
 
 @dataclass(frozen=True)
@@ -111,102 +140,62 @@ class RobotSpec:
     source: str = ""
 
 
-def _text(data: dict[str, Any], key: str, where: str) -> str:
-    value = data.get(key)
-    if not isinstance(value, str) or not value:
-        raise RobotDescriptionError(f"{where}: {key}", f"{value!r}; expected a name")
-    return value
-
-
 def load_spec(name_or_path: str | Path) -> RobotSpec:
     """Read a robot config: a shipped name (``tiago``, ``pr2``) or a TOML file.
 
     Raises:
-        RobotDescriptionError: Naming the file and key of a missing or bad
-            entry, or a URDF that cannot be found.
+        RobotConfigError: Naming the file and the key of a missing or bad
+            entry (the file itself: missing, too large, not TOML).
+        RobotDescriptionError: If the URDF cannot be found.
     """
     path = Path(name_or_path)
     if not path.suffix and (CONFIGS / f"{name_or_path}.toml").is_file():
         path = CONFIGS / f"{name_or_path}.toml"
     where = str(path)
-    if not path.is_file():
+    if not path.exists():
         shipped = sorted(p.stem for p in CONFIGS.glob("*.toml"))
-        raise RobotDescriptionError(
+        raise RobotConfigError(
+            "robot config",
             where,
-            f"no such robot config; shipped: {['paper', *shipped]}, or a TOML file",
+            f"a shipped robot ({['paper', *shipped]}) or a robot config TOML file",
+            "no such file",
         )
-    if path.stat().st_size > _MAX_BYTES:
-        raise RobotDescriptionError(where, f"larger than {_MAX_BYTES} bytes")
-    try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
-    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
-        raise RobotDescriptionError(where, f"not valid TOML: {exc}") from None
-    unknown = sorted(set(data) - _KEYS)
-    if unknown:
-        raise RobotDescriptionError(
-            f"{where}: {unknown[0]}", f"unknown key; valid: {sorted(_KEYS)}"
+    data = read_toml(path, "robot config", error=RobotConfigError)
+    config = resolve_section(RobotConfigFile(), data, f"{where}: ", RobotConfigError)
+    for name in REQUIRED:
+        if not getattr(config, name):
+            spec = RobotConfigFile.__dataclass_fields__[name].metadata["spec"]
+            raise RobotConfigError(f"{where}: {name}", "", spec.describe(), "missing")
+    if not config.wheels and None in (config.wheel_radius, config.track):
+        raise RobotConfigError(
+            f"{where}: wheels",
+            [],
+            "two wheel joints [left, right], or both wheel_radius and track",
         )
-    urdf_text = _text(data, "urdf", where)
     package_dirs: tuple[str, ...] = ()
-    if urdf_text.startswith(ERD_PREFIX):
+    if config.urdf.startswith(ERD_PREFIX):
         share = example_robot_data_share()
-        urdf = share / "example-robot-data" / "robots" / urdf_text[len(ERD_PREFIX) :]
+        urdf = share / "example-robot-data" / "robots" / config.urdf[len(ERD_PREFIX) :]
         package_dirs = (str(share),)
     else:
-        urdf = (path.parent / urdf_text).resolve()
+        urdf = (path.parent / config.urdf).resolve()
         package_dirs = (str(urdf.parent),)
     if not urdf.is_file():
-        raise RobotDescriptionError(f"{where}: urdf", f"{urdf} not found")
-    axis_text = data.get("pointing_axis", "+z")
-    if axis_text not in _AXES:
-        raise RobotDescriptionError(
-            f"{where}: pointing_axis", f"{axis_text!r}; expected one of {sorted(_AXES)}"
-        )
-    wheels = data.get("wheels", [])
-    if not (
-        isinstance(wheels, list)
-        and len(wheels) in (0, 2)
-        and all(isinstance(w, str) for w in wheels)
-    ):
-        raise RobotDescriptionError(
-            f"{where}: wheels", f"{wheels!r}; expected [left joint, right joint]"
-        )
-    numbers = {}
-    for key in ("wheel_radius", "track"):
-        value = data.get(key)
-        if value is not None and not (
-            isinstance(value, (int, float))
-            and not isinstance(value, bool)
-            and 0.0 < value < 100.0
-        ):
-            raise RobotDescriptionError(
-                f"{where}: {key}", f"{value!r}; expected a length in (0, 100) m"
-            )
-        numbers[key] = None if value is None else float(value)
-    if not wheels and None in numbers.values():
-        raise RobotDescriptionError(
-            where, "needs `wheels` or both `wheel_radius` and `track`"
-        )
-    posture = data.get("posture", {})
-    if not isinstance(posture, dict) or not all(
-        isinstance(v, (int, float)) and not isinstance(v, bool)
-        for v in posture.values()
-    ):
-        raise RobotDescriptionError(
-            f"{where}: posture", "expected a table of joint = number"
+        raise RobotConfigError(
+            f"{where}: urdf", config.urdf, "an existing URDF file", f"{urdf} not found"
         )
     return RobotSpec(
-        name=data.get("name", path.stem),
+        name=config.name or path.stem,
         urdf=urdf,
         package_dirs=package_dirs,
-        pan_joint=_text(data, "pan_joint", where),
-        tilt_joint=_text(data, "tilt_joint", where),
-        pointing_frame=_text(data, "pointing_frame", where),
-        pointing_axis=_AXES[axis_text],
-        base_link=_text(data, "base_link", where),
-        wheels=tuple(wheels),
-        wheel_radius=numbers["wheel_radius"],
-        track=numbers["track"],
-        posture={k: float(v) for k, v in posture.items()},
+        pan_joint=config.pan_joint,
+        tilt_joint=config.tilt_joint,
+        pointing_frame=config.pointing_frame,
+        pointing_axis=_AXES[config.pointing_axis],
+        base_link=config.base_link,
+        wheels=config.wheels,
+        wheel_radius=config.wheel_radius,
+        track=config.track,
+        posture=dict(config.posture),
         source=where,
     )

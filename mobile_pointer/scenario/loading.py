@@ -14,6 +14,7 @@ from typing import Any
 from ..errors import InvalidInputError, ScenarioError, ScenarioFileError
 from ..files import read_toml
 from ..keys import resolve_section
+from ..values import ARM_JOINTS
 from .conditions import check_conditions
 from .schema import MAX_FRAMES, MAX_SAMPLES, Scenario
 
@@ -90,7 +91,7 @@ def _cross_checks(scenario: Scenario) -> None:
             f"t_f <= simulation.duration = {duration:g} s (the errors "
             "at t_f must be simulated)",
         )
-    for k, joint in enumerate(("pan", "tilt")):
+    for k, joint in enumerate(ARM_JOINTS):
         e0 = scenario.gains.design_initial_error[k]
         de0 = scenario.gains.design_initial_error_rate[k]
         if e0 == 0.0 and de0 == 0.0:

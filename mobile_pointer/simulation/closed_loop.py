@@ -22,6 +22,7 @@ from ..control.formulas import saturate
 from ..dynamics import PrescribedPlatformPlant
 from ..motion import PlatformState, PlatformTrajectory, motion_in_world
 from ..pointing import Pointing, PointingReference, wrap_angle
+from ..values import Joints
 from .samples import HeldCommand, LoopSample
 
 __all__ = ["ClosedLoop", "Disturbance", "saturate_pair"]
@@ -52,7 +53,7 @@ class ClosedLoop:
         controller: ArmController,
         plant: PrescribedPlatformPlant,
         limits: ArmRange | None = None,
-        torque_limits: tuple[float, float] | None = None,
+        torque_limits: Joints[float] | None = None,
         disturbance: Disturbance | None = None,
     ) -> None:
         self.platform = platform
@@ -195,7 +196,7 @@ class ClosedLoop:
 
 
 def saturate_pair(
-    tau_pan: float, tau_tilt: float, limits: tuple[float, float]
+    tau_pan: float, tau_tilt: float, limits: Joints[float]
 ) -> tuple[float, float]:
     """Each torque clipped to ``[-limit, limit]`` [N m]."""
-    return saturate(tau_pan, limits[0]), saturate(tau_tilt, limits[1])
+    return saturate(tau_pan, limits.pan), saturate(tau_tilt, limits.tilt)

@@ -9,24 +9,21 @@ sweep file's key, e.g. ``axis[1].uniform``.
 
 from __future__ import annotations
 
-import sys
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from ..control import GAIN_SETS
+from ..control import GAIN_SETS, GainSet
 from ..errors import InvalidInputError, ScenarioError, ScenarioFileError, SweepFileError
+from ..files import read_toml
+from ..keys import Bound, Choices, Flag, Integer, Structured, key, resolve_section
 from ..scenario import get_dotted, load_scenario, resolve_scenario, set_dotted
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover
-    import tomli as tomllib
 
 __all__ = [
     "AXIS_KINDS",
     "MAX_CASES",
     "Axis",
+    "SweepFile",
     "SweepSpec",
     "load_sweep",
 ]
@@ -35,8 +32,6 @@ __all__ = [
 AXIS_KINDS = ("values", "uniform", "normal", "choice")
 #: Most cases one sweep may hold.
 MAX_CASES = 1_000_000
-_TOP_KEYS = ("base", "samples", "seed", "gains", "gains_only", "batch", "axis")
-_GAIN_SETS = GAIN_SETS
 
 
 @dataclass(frozen=True)
@@ -94,15 +89,25 @@ class SweepSpec:
         return tuple(a for a in self.axes if a.random)
 
 
-def _integer(data: dict[str, Any], name: str, default: int, low: int, high: int) -> int:
-    value = data.get(name, default)
-    if (
-        isinstance(value, bool)
-        or not isinstance(value, int)
-        or not low <= value <= high
-    ):
-        raise SweepFileError(name, value, f"an integer in [{low}, {high}]")
-    return value
+@dataclass(frozen=True)
+class SweepFile:
+    """The top-level keys of a sweep file (``docs/sweeps.md``), each bounded."""
+
+    base: Any = key(
+        None,
+        Structured("a scenario file (relative to the sweep file) or a table"),
+        "the scenario every case starts from (default: the paper's)",
+    )
+    samples: int = key(1, Integer(Bound(1, MAX_CASES)), "draws per grid point")
+    seed: int = key(0, Integer(Bound(0, 2**32 - 1)), "seed of the draws")
+    gains: tuple[GainSet, ...] = key(
+        ("optimal",), Choices(GAIN_SETS), "gain sets; each case runs one"
+    )
+    gains_only: bool = key(False, Flag(), "design the gains without simulating")
+    batch: int = key(
+        0, Integer(Bound(1, 10_000, zero=True)), "cases per engine task (0: choose)"
+    )
+    axis: Any = key((), Structured("an array of tables [[axis]]"), "the axes")
 
 
 def _base(data: dict[str, Any], folder: Path) -> tuple[dict[str, Any], str | None]:
@@ -226,43 +231,20 @@ def parse_sweep(
     data: dict[str, Any], folder: Path, path: str | None = None
 ) -> SweepSpec:
     """Check a parsed sweep file; raises :class:`SweepFileError` naming the key."""
-    unknown = sorted(set(data) - set(_TOP_KEYS))
-    if unknown:
-        raise SweepFileError(
-            unknown[0],
-            data[unknown[0]],
-            f"a known key; valid: {list(_TOP_KEYS)}",
-            "unknown key",
-        )
-    samples = _integer(data, "samples", 1, 1, MAX_CASES)
-    seed = _integer(data, "seed", 0, 0, 2**32 - 1)
-    batch = _integer(data, "batch", 0, 0, 10_000) or None
-    gains = data.get("gains", "optimal")
-    gains = [gains] if isinstance(gains, str) else gains
-    if (
-        not isinstance(gains, list)
-        or not gains
-        or any(g not in _GAIN_SETS for g in gains)
-    ):
-        raise SweepFileError(
-            "gains", data.get("gains"), f"one or a list of {list(_GAIN_SETS)}"
-        )
-    gains_only = data.get("gains_only", False)
-    if not isinstance(gains_only, bool):
-        raise SweepFileError("gains_only", gains_only, "true or false")
+    top = resolve_section(SweepFile(), data, "", SweepFileError)
+    samples, seed, gains, gains_only = top.samples, top.seed, top.gains, top.gains_only
+    batch = top.batch or None
     base, source = _base(data, folder)
-    axes_data = data.get("axis", [])
+    axes_data = list(top.axis) if isinstance(top.axis, tuple) else top.axis
     if not isinstance(axes_data, list):
         raise SweepFileError("axis", axes_data, "an array of tables [[axis]]")
     axes = tuple(_axis(i, a, base) for i, a in enumerate(axes_data))
     _check_axes(axes, base, source)
     keys = [a.key for a in axes]
-    for i, key in enumerate(keys):
-        if key in keys[:i]:
-            raise SweepFileError(f"axis[{i}].key", key, "a key no other axis varies")
-    spec = SweepSpec(
-        base, source, axes, samples, seed, tuple(gains), gains_only, batch, path
-    )
+    for i, name in enumerate(keys):
+        if name in keys[:i]:
+            raise SweepFileError(f"axis[{i}].key", name, "a key no other axis varies")
+    spec = SweepSpec(base, source, axes, samples, seed, gains, gains_only, batch, path)
     count = len(spec.gains) * (samples if spec.random_axes else 1)
     for axis in spec.grid_axes:
         count *= len(axis.data)
@@ -281,14 +263,5 @@ def load_sweep(path: str | Path) -> SweepSpec:
         SweepFileError: For a bad key or value, naming it.
     """
     path = Path(path)
-    try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise ScenarioFileError(
-            "sweep file", str(path), "an existing TOML file"
-        ) from None
-    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError) as exc:
-        raise ScenarioFileError(
-            "sweep file", str(path), "a readable TOML file", str(exc)
-        ) from None
+    data = read_toml(path, "sweep file", error=ScenarioFileError)
     return parse_sweep(data, path.parent, str(path))

@@ -115,11 +115,7 @@ def _per_joint(
                 label=f"admissible {band[joint]:g} rad",
             )
             ax.axhspan(1e-16, band[joint], color="tab:purple", alpha=0.07)
-            floors = [
-                getattr(r.integration_tolerance, joint)
-                for r in runs.values()
-                if r.integration_tolerance is not None
-            ]
+            floors = [getattr(r.integration_tolerance, joint) for r in runs.values()]
             if floors:  # below it the error is the integrator's, not control's
                 floor = max(floors)
                 ax.axhspan(1e-16, floor, color="0.5", alpha=0.15)
@@ -253,41 +249,6 @@ def draw_figures(runs: Mapping[str, Run], target: tuple[float, ...]) -> dict[str
             noise_floor=True,
         ),
     }
-
-
-def _applied_torque(ax: Any, run: Run, joint: str, color: str) -> None:
-    """With saturating actuators: the applied torque and the limits."""
-    if not run.torque_limited:
-        return
-    c = run.columns
-    ax.plot(
-        c["t"],
-        c[f"tau_{joint}_applied"],
-        color=color,
-        lw=0.8,
-        alpha=0.6,
-        label=f"{_LABEL[run.name]}: applied",
-    )
-    effort = getattr(run.limits, joint).effort
-    if any(line.get_label().startswith("limit") for line in ax.lines):
-        return  # drawn for an earlier run
-    for sign in (1.0, -1.0):
-        ax.axhline(sign * effort, color="0.3", lw=0.8, ls=":")
-    ax.plot([], [], color="0.3", lw=0.8, ls=":", label=f"limit ±{effort:g} N m")
-
-
-def _noise_floor(ax: Any, run: Run, joint: str, color: str) -> None:
-    """With imperfect sensors: std of measured minus true angle."""
-    c = run.columns
-    floor = float(np.std(c[f"{joint}_measured"] - c[joint]))
-    if floor > 0.0:
-        ax.axhline(
-            floor,
-            color=color,
-            lw=1.0,
-            ls=(0, (1, 2)),
-            label=f"{_LABEL[run.name]}: sensor noise floor {floor:.2g} rad",
-        )
 
 
 def save_figures(

@@ -21,10 +21,9 @@ from matplotlib.figure import Figure
 
 from ..sweeps import SweepSpec
 from ..sweeps.summary import worst_cases
+from ..values import ARM_JOINTS
 
 __all__ = ["save_sweep_figures"]
-
-_JOINTS = ("pan", "tilt")
 
 
 def _numbers(table: pa.Table, name: str) -> np.ndarray:
@@ -60,7 +59,7 @@ def _one_axis(spec: SweepSpec, table: pa.Table, path: Path) -> Path:
     for ax, (metric, title) in zip(axes, panels, strict=False):
         for name in dict.fromkeys(gains):
             keep = order[np.array(gains)[order] == name]
-            for joint, style in zip(_JOINTS, ("-o", "--s"), strict=True):
+            for joint, style in zip(ARM_JOINTS, ("-o", "--s"), strict=True):
                 y = _numbers(table, f"{metric}.{joint}")[keep]
                 ax.plot(x[keep], y, style, ms=4, label=f"{name} {joint}")
         if metric.endswith("error_after_tf") or metric == "error_at_tf":

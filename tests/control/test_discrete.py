@@ -166,11 +166,11 @@ def _neglected_coupling_estimate(robot, run, scenario):
         still = dyn(q, np.array([0, 0, 0, v[3], v[4]]), np.zeros(3))
         dh = np.linalg.solve(full.mass_matrix, full.bias - still.bias)
         estimate[k, 0] = (
-            -(c["pan_acc_des"][k] + g.kv_pan * c["pan_rate_des"][k] + dh[0]) / g.kp_pan
+            -(c["pan_acc_des"][k] + g.pan.kv * c["pan_rate_des"][k] + dh[0]) / g.pan.kp
         )
         estimate[k, 1] = (
-            -(c["tilt_acc_des"][k] + g.kv_tilt * c["tilt_rate_des"][k] + dh[1])
-            / g.kp_tilt
+            -(c["tilt_acc_des"][k] + g.tilt.kv * c["tilt_rate_des"][k] + dh[1])
+            / g.tilt.kp
         )
     return estimate
 
@@ -230,8 +230,8 @@ def test_stability_limit_of_the_rate_is_the_sampled_pd_one(robot):
     scenario = mp.load_scenario({"simulation": {"duration": 4.0}})
     gains = design_gains(scenario, "optimal").at(0.0)
     critical = max(
-        _critical_rate(gains.kp_pan, gains.kv_pan),
-        _critical_rate(gains.kp_tilt, gains.kv_tilt),
+        _critical_rate(gains.pan.kp, gains.pan.kv),
+        _critical_rate(gains.tilt.kp, gains.tilt.kv),
     )
     data = {"simulation": {"duration": 4.0}}
     mp.simulate(

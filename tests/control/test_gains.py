@@ -316,3 +316,16 @@ def test_bad_weights_and_horizons_are_named():
         critically_damped_gains(_weights("pan"), 1.0, 0.0, 0.0)
     with pytest.raises(InvalidInputError, match="q_rate = nan"):
         GainWeights(1.0, math.nan, 1.0)
+
+
+def test_an_unknown_law_is_refused_by_the_public_api(robot):
+    """A typo used to become pd_gravity; now it names the law and the choices."""
+    import mobile_pointer as mp
+    from mobile_pointer.control import CONTROL_LAWS, controller_for_law
+    from mobile_pointer.scenario import design_gains
+
+    schedule = design_gains(mp.load_scenario(), "optimal")
+    with pytest.raises(mp.InvalidInputError) as info:
+        controller_for_law("pd_gravty", mp.arm_dynamics(robot), schedule)
+    assert info.value.name == "law"
+    assert all(law in info.value.valid for law in CONTROL_LAWS)

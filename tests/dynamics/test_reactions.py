@@ -19,7 +19,7 @@ def _newton_euler(robot, q, v, a):
     """Ground force (world x, y) and yaw moment about the reference point,
     summed body by body from Pinocchio's kinematics only (no RNEA)."""
     model, data = robot.model, robot.model.createData()
-    pin.forwardKinematics(model, data, to_pinocchio(q), v, a)
+    pin.forwardKinematics(model, data, robot.to_pinocchio(q), v, a)
     reference = np.array([q[0], q[1], 0.0])
     force = np.zeros(3)
     moment = np.zeros(3)
@@ -60,6 +60,28 @@ def test_reactions_match_newton_euler(robot):
         c, s = math.cos(q[2]), math.sin(q[2])
         assert reactions.lateral_force == pytest.approx(
             -fx * s + fy * c, abs=1e-10 * scale
+        )
+
+
+@pytest.mark.parametrize("name", ["tiago", "pr2"])
+def test_real_heads_reactions_match_newton_euler(name):
+    """Every robot of the family: the head's model, its wheels (R_w, b)."""
+    head = mp.load_robot(name)
+    rng = np.random.default_rng(7)
+    for q, v, a_plat in random_states(rng, 40):
+        q[3:] = rng.uniform(-0.5, 0.5, 2)  # within both heads' ranges
+        arm_acc = rng.uniform(-30, 30, 2)
+        r = platform_reactions(head, q, v, a_plat, arm_acc)
+        fx, fy, yaw = _newton_euler(head, q, v, np.concatenate([a_plat, arm_acc]))
+        scale = 1.0 + abs(fx) + abs(fy)
+        np.testing.assert_allclose(r.world_force, [fx, fy], rtol=0, atol=1e-9 * scale)
+        assert r.yaw_torque == pytest.approx(yaw, abs=1e-9 * (1 + abs(yaw)))
+        right, left = (
+            w / head.wheel_radius for w in (r.right_wheel_torque, r.left_wheel_torque)
+        )
+        assert right + left == pytest.approx(r.traction_force, rel=1e-12, abs=1e-9)
+        assert (right - left) * head.track / 2 == pytest.approx(
+            r.yaw_torque, rel=1e-12, abs=1e-9
         )
 
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import re
 
 import numpy as np
 import pinocchio as pin
@@ -96,9 +97,55 @@ def test_a_tilt_axis_parallel_to_the_pan_axis_is_named(tmp_path):
 
 
 def test_unknown_config_names_and_keys_are_refused(tmp_path):
-    with pytest.raises(mp.RobotDescriptionError, match="shipped.*tiago"):
+    with pytest.raises(mp.RobotConfigError, match="shipped.*tiago"):
         load_spec("tiag0")
     path = tmp_path / "r.toml"
     path.write_text("colour = 'red'\n" + (CONFIGS / "tiago.toml").read_text())
-    with pytest.raises(mp.RobotDescriptionError, match="colour.*unknown key"):
+    with pytest.raises(mp.RobotConfigError, match="colour.*unknown key") as info:
         load_spec(path)
+    assert info.value.name == f"{path}: colour"
+
+
+@pytest.mark.parametrize(
+    ("line", "named", "valid"),
+    [
+        ("wheel_radius = -0.1", "wheel_radius", "[0.0001, 100] m"),
+        ("pointing_axis = 'up'", "pointing_axis", "'+z'"),
+        ("wheels = ['a']", "wheels", "a list of 0 or 2 joint names"),
+        ("track = 'wide'", "track", "a number in [0.0001, 100] m"),
+    ],
+)
+def test_config_values_are_checked_by_their_key(tmp_path, line, named, valid):
+    """The bound written once in RobotConfigFile makes the message."""
+    text = (CONFIGS / "tiago.toml").read_text()
+    if re.search(rf"^{named} = ", text, re.M):
+        text = re.sub(rf"^{named} = .*$", line, text, flags=re.M)
+    else:
+        text = text.replace("[posture]", f"{line}\n[posture]")
+    path = tmp_path / "r.toml"
+    path.write_text(text)
+    with pytest.raises(mp.RobotConfigError) as info:
+        load_spec(path)
+    assert info.value.name == f"{path}: {named}"
+    assert valid in info.value.valid
+
+
+def test_a_config_without_a_required_key_names_it(tmp_path):
+    text = (
+        (CONFIGS / "tiago.toml").read_text().replace('pan_joint = "head_1_joint"\n', "")
+    )
+    path = tmp_path / "r.toml"
+    path.write_text(text)
+    with pytest.raises(mp.RobotConfigError, match="pan_joint.*missing"):
+        load_spec(path)
+
+
+@pytest.mark.parametrize("special", ["/dev/zero", "fifo"])
+def test_a_config_that_is_no_regular_file_is_refused_unread(tmp_path, special):
+    import os
+
+    if special == "fifo":
+        special = str(tmp_path / "fifo.toml")
+        os.mkfifo(special)
+    with pytest.raises(mp.RobotConfigError, match="not a regular file"):
+        load_spec(special)

@@ -152,7 +152,7 @@ def test_yaw_disturbance_error_follows_the_linear_error_equation(robot):
         }
     )
     run = mp.simulate(robot, scenario)
-    kp, kv = run.schedule.at(0.0).kp_pan, run.schedule.at(0.0).kv_pan
+    kp, kv = run.schedule.at(0.0).pan.kp, run.schedule.at(0.0).pan.kv
     w = 2.0 * math.pi * frequency
     d = lambda t: amplitude / w**2 * (1.0 - math.cos(w * t))  # noqa: E731
     dd = lambda t: amplitude / w * math.sin(w * t)  # noqa: E731
@@ -182,7 +182,7 @@ def test_payload_tilt_offset_is_the_uncancelled_gravity_over_the_stiffness(robot
     )
     p, c = robot.parameters, run.columns
     m22 = p.arm_transverse_inertia + p.arm_mass * p.arm_com_distance**2
-    kp = run.schedule.at(0.0).kp_tilt
+    kp = run.schedule.at(0.0).tilt.kp
     late = c["t"] >= 3.0
     tilt = c["tilt"][late]
     expected = mass * p.gravity * distance * np.cos(tilt) / (m22 * kp)

@@ -24,7 +24,7 @@ def _eq26_error(run, joint: str, until: float) -> float:
     e(t) = (e0 + (e0' + lam e0) t) exp(-lam t), lam = K_v / 2, on [0, until]."""
     c = run.columns
     gains = run.schedule.at(0.0)
-    kv = gains.kv_pan if joint == "pan" else gains.kv_tilt
+    kv = gains.pan.kv if joint == "pan" else gains.tilt.kv
     lam = kv / 2.0
     e0 = c[f"{joint}_error"][0]
     de0 = c[f"{joint}_rate"][0] - c[f"{joint}_rate_des"][0]

@@ -9,6 +9,7 @@ import pytest
 from support.arm import arm_matrices
 
 import mobile_pointer as mp
+from mobile_pointer.control import PDGains
 from mobile_pointer.motion import WheelDrive
 from mobile_pointer.scenario import design_gains, resolve_scenario
 from mobile_pointer.simulation import PointingSimulation
@@ -158,7 +159,8 @@ def test_analytic_controller_model_gives_the_same_run(robot):
 def test_finite_horizon_gains_go_to_zero_at_tf(tight):
     run = tight["riccati_finite"]
     assert run.schedule.time_varying
-    assert run.schedule.at(1.0) == (0.0, 0.0, 0.0, 0.0)
+    zero = mp.Joints(PDGains(0.0, 0.0), PDGains(0.0, 0.0))
+    assert run.schedule.at(1.0) == zero
     # Without feedback after t_f the error is no longer driven to zero.
     after = run.columns["t"] > 1.5
     assert np.max(np.abs(run.columns["pan_error"][after])) > 0.005
@@ -204,7 +206,7 @@ def test_initial_tilt_outside_the_limits_is_named(robot):
 
 def test_design_gains_for_each_set():
     scenario = resolve_scenario({})
-    assert design_gains(scenario, "optimal").at(0.0)[0] == pytest.approx(
+    assert design_gains(scenario, "optimal").at(0.0).pan.kp == pytest.approx(
         58.9305, rel=1e-5
     )
     assert not design_gains(scenario, "riccati").time_varying

@@ -38,6 +38,7 @@ SOURCES = (
         _PACKAGE / layer / "formulas.py"
         for layer in ("robot", "motion", "pointing", "control")
     ),
+    _PACKAGE / "motion" / "curve_formulas.py",
     _HERE.parent / "samples.py",  # COLUMN
     _HERE.parent / "piecewise.py",  # DIVERGED_RATE
 )

@@ -18,6 +18,7 @@ from numba import types
 from numba.extending import intrinsic, overload, register_jitable
 
 from ...control import formulas as control_formulas
+from ...motion import curve_formulas
 from ...motion import formulas as motion_formulas
 from ...pointing import formulas as pointing_formulas
 from ...robot import formulas as robot_formulas
@@ -28,6 +29,7 @@ __all__ = ["FORMULAS"]
 FORMULAS: tuple[ModuleType, ...] = (
     robot_formulas,
     motion_formulas,
+    curve_formulas,
     pointing_formulas,
     control_formulas,
 )

@@ -11,17 +11,19 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from ...motion.formulas import (
+from ...motion.curve_formulas import (
     arc_position,
-    constant_rates,
     cubic,
     hermite_sum,
     orbit_state,
     quintic_hermite_basis,
+    velocity_state,
+)
+from ...motion.formulas import (
+    constant_rates,
     ramp_profile,
     recorded_path,
     tangent_path,
-    velocity_state,
     wheel_path,
     wheel_segment,
 )

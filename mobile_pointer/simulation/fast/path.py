@@ -15,17 +15,6 @@ import numpy as np
 from ...control import DiscreteController, GainSchedule, controller_for_law
 from ...dynamics import PinocchioArmDynamics
 from ...errors import PointingSingularityError, ScenarioError
-from ...motion import (
-    ConstantVelocityTarget,
-    FixedTarget,
-    OrbitTarget,
-    PlatformTrajectory,
-    RecordedDrive,
-    TargetTrajectory,
-    WaypointDrive,
-    WaypointTarget,
-    WheelDrive,
-)
 from ...robot import PaperRobot
 from ..closed_loop import saturate_pair
 from ..conditions import Sensors
@@ -33,67 +22,27 @@ from ..parts import LoopParts
 from ..piecewise import unstable_loop
 from ..run import PanAxisCrossingError, uniform_times
 from ..samples import HeldCommand, Sampled, sampled_run
+from .coverage import uncovered
 from .driver import DivergedError, FastLoop
 from .tables import loop_table
 
 __all__ = ["FastPath"]
 
 
-def _motion_covered(
-    platform: PlatformTrajectory, target: TargetTrajectory
-) -> str | None:
-    """None if the fast path covers this motion and target, else what it lacks."""
-    if not isinstance(platform.drive, (WheelDrive, WaypointDrive, RecordedDrive)):
-        return f"a {type(platform.drive).__name__} platform path"
-    kinds = (FixedTarget, ConstantVelocityTarget, OrbitTarget, WaypointTarget)
-    if not isinstance(target, kinds):
-        return f"a {type(target).__name__} target"
-    return None
-
-
 class FastPath:
     """The compiled loop (``simulation.method = "RK45-fast"``)."""
 
     def require_covered(self, parts: LoopParts, schedule: GainSchedule) -> None:
-        """Refuse what the compiled loop does not cover (naming the key)."""
-        sc = parts.scenario
-        dynamics = parts.controller_dynamics
-        continuous = sc.controller.rate == 0.0
-        # With controller ticks the controller runs in Python at each tick
-        # (any law, model, gains, sensors); continuously it is compiled.
-        checks = (
-            (
-                parts.robot.closed_form_pointing,
-                f"{parts.robot.name}'s head, a real head whose IK is Newton's "
-                "method on Pinocchio's kinematics",
-            ),
-            (
-                not continuous or sc.controller.law == "computed_torque",
-                f"controller.law = {sc.controller.law!r} with no controller.rate",
-            ),
-            (
-                not continuous or not schedule.time_varying,
-                "finite-horizon gains (riccati_finite) with no controller.rate",
-            ),
-            (
-                not continuous or isinstance(dynamics, PinocchioArmDynamics),
-                f"arm.controller_model = {sc.arm.controller_model!r} with no "
-                "controller.rate",
-            ),
-        )
-        missing = _motion_covered(parts.platform, parts.target)
-        for ok, what in checks:
-            if not ok:
-                missing = what
-                break
-        if missing is not None:
+        """Refuse what the compiled loop does not cover (``coverage.COVERAGE``)."""
+        lacking = uncovered(parts, schedule)
+        if lacking is not None:
             raise ScenarioError(
                 "simulation.method",
-                sc.simulation.method,
+                parts.scenario.simulation.method,
                 "'RK45', 'Radau' or 'LSODA' here: 'RK45-fast' covers the paper's "
                 "robot, with computed torque on a Pinocchio model and constant "
                 "gains, or with any law, model and gains at a controller rate",
-                f"it does not cover {missing}",
+                f"it does not cover {lacking}",
             )
 
     def run(

@@ -14,7 +14,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ...control import ArmRange, GainValues
+from ...control import ArmRange, GainValues, PDGains
 from ...motion import (
     ConstantVelocityTarget,
     FixedTarget,
@@ -28,6 +28,7 @@ from ...motion import (
     WheelSpeedProfile,
 )
 from ...motion.piecewise import PiecewiseCubic
+from ...values import Joints
 
 __all__ = [
     "FIXED",
@@ -133,7 +134,7 @@ class LoopTable(NamedTuple):
         platform: The platform's motion.
         target: The target's motion.
         pivot_height: Pan/tilt pivot above the platform's reference point [m].
-        gains: ``(kp_pan, kv_pan, kp_tilt, kv_tilt)`` [1/s^2, 1/s].
+        gains: ``(K_p, K_v)`` of pan, then of tilt [1/s^2, 1/s].
         limits: ``(pan_lower, pan_upper, tilt_lower, tilt_upper)`` [rad].
         torque_limits: ``(pan, tilt)`` effort limits [N m] (inf: none).
         disturbance: The plant's yaw disturbance ``(A [rad/s^2], w
@@ -265,7 +266,7 @@ def loop_table(
     pivot_height: float,
     gains: GainValues,
     limits: ArmRange,
-    torque_limits: tuple[float, float] | None = None,
+    torque_limits: Joints[float] | None = None,
     disturbance: tuple[float, float] = (0.0, 1.0),
 ) -> LoopTable:
     """All the compiled loop's constants for one run.
@@ -285,7 +286,9 @@ def loop_table(
         platform_table(platform),
         target_table(target),
         float(pivot_height),
-        np.array(gains, dtype=float),
+        np.array(
+            [gains.pan.kp, gains.pan.kv, gains.tilt.kp, gains.tilt.kv], dtype=float
+        ),
         np.array(
             [limits.pan_lower, limits.pan_upper, limits.tilt_lower, limits.tilt_upper],
             dtype=float,
@@ -302,6 +305,6 @@ def example_table() -> LoopTable:
         PlatformTrajectory(drive),
         FixedTarget([1.0, 0.0, 0.0]),
         0.0,
-        GainValues(0.0, 0.0, 0.0, 0.0),
+        Joints(PDGains(0.0, 0.0), PDGains(0.0, 0.0)),
         ArmRange(),
     )

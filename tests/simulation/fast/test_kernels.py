@@ -11,7 +11,7 @@ import pinocchio as pin
 import pytest
 
 import mobile_pointer as mp
-from mobile_pointer.control import ArmRange, GainValues, clamp_reference
+from mobile_pointer.control import ArmRange, GainValues, PDGains, clamp_reference
 from mobile_pointer.motion import (
     ConstantVelocityTarget,
     FixedTarget,
@@ -97,7 +97,7 @@ def test_the_reference_and_the_command_are_the_ik_s_and_eq_20_s(robot, kind):
     target = TARGETS[kind]
     platform = mp.load_scenario().platform_trajectory(robot)
     limits = ArmRange(-1.0, 1.5, -0.2, 0.5)
-    gains = GainValues(58.9, 15.4, 39.4, 12.5)
+    gains = GainValues(PDGains(58.9, 15.4), PDGains(39.4, 12.5))
     table = loop_table(platform, target, 0.5, gains, limits)
     ik = PointingIK(target, 0.5)
     arrays, ref = _ref(table)
@@ -123,8 +123,8 @@ def test_the_reference_and_the_command_are_the_ik_s_and_eq_20_s(robot, kind):
         )
         pan_cmd = (
             reference.pan_acc
-            - gains.kv_pan * (y[2] - reference.pan_rate)
-            - gains.kp_pan * pan_error
+            - gains.pan.kv * (y[2] - reference.pan_rate)
+            - gains.pan.kp * pan_error
         )
         assert a[3] == pytest.approx(pan_cmd, rel=1e-13, abs=1e-12)
         np.testing.assert_allclose(
@@ -144,7 +144,7 @@ def test_the_target_on_the_pan_axis_is_refused(robot):
         platform,
         FixedTarget([0.0, 0.0, 3.0]),
         0.5,
-        GainValues(1, 1, 1, 1),
+        GainValues(PDGains(1, 1), PDGains(1, 1)),
         ArmRange(),
     )
     assert not kernels.prepare(0.0, np.zeros(4), _ref(table)[1])
