@@ -119,10 +119,17 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
             scenario.animation.frame_rate,
         )
 
-    writers = [lambda d: save_figures(runs, target, d), write_animation]
-    written = write_results(out, document, runs, writers)
+    views = {
+        "figures": lambda d: save_figures(runs, target, d),
+        "animation.html": write_animation,
+    }
+    written, failed = write_results(out, document, runs, views)
     for path in written:
         print(f"wrote {path}", file=sys.stderr)
+    for view, error in failed.items():
+        LOG.warning(
+            "warning: could not make %s (%s); the numbers are written", view, error
+        )
     _emit(document, args.json, lambda: simulate_text(summaries, out))
     return EXIT_OK
 
@@ -159,16 +166,32 @@ def _cmd_gains(args: argparse.Namespace) -> int:
 
 def _cmd_sweep(args: argparse.Namespace) -> int:
     from .sweeps import EngineOptions, expand_cases, load_sweep, run_sweep
+    from .sweeps.cluster import check_scheduler, check_workers
+    from .sweeps.engine import open_store
     from .sweeps.summary import sweep_summary, sweep_text
     from .views.sweep_plots import save_sweep_figures
 
     spec = load_sweep(args.config)  # all checked before any cluster starts
-    cases = expand_cases(spec)
+    if args.scheduler:
+        check_scheduler(args.scheduler)
+    else:
+        check_workers(args.workers)
+
+    def expanded(count: int) -> None:
+        print(f"expanding the sweep: {count} cases ...", file=sys.stderr, flush=True)
+
+    cases = expand_cases(spec, expanded)
     options = EngineOptions(args.scheduler, args.workers)
-    outcome = run_sweep(spec, cases, args.out, options)
-    table = outcome.store.read({c.id for c in cases})
-    document = sweep_summary(spec, cases, outcome, table)
-    document["figures"] = [str(p) for p in save_sweep_figures(spec, table, args.out)]
+    store = open_store(spec, cases, args.out)  # the folder's, checked and held
+    try:
+        outcome = run_sweep(spec, cases, store, options)
+        table = store.read({c.id for c in cases})
+        document = sweep_summary(spec, cases, outcome, table)
+        figures = save_sweep_figures(spec, table, store.root)
+        store.add_files(figures)
+    finally:
+        store.close()
+    document["figures"] = [str(p) for p in figures]
     _emit(document, args.json, lambda: sweep_text(document))
     return EXIT_OK
 

@@ -123,7 +123,7 @@ def test_out_holding_other_files_is_refused_and_left_alone(tmp_path, capsys, no_
     (out / "summary.json").write_text("{}")
     (out / "notes.txt").write_text("mine")
     err = _error(capsys, "simulate", "--out", str(out))
-    assert "notes.txt is not a result file" in err
+    assert "no .mobile-pointer.json" in err and "--out" in err
     assert sorted(p.name for p in out.iterdir()) == ["notes.txt", "summary.json"]
 
 

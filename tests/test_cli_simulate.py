@@ -61,7 +61,9 @@ def test_simulate_writes_every_output(short_run):
     } <= names
     assert (out / "animation.html").stat().st_size <= 3 * 1024 * 1024
     assert "MeshCat.Viewer" in (out / "animation.html").read_text()
-    assert not any(name.startswith(".") for name in names)  # no staging left
+    assert not any(name.startswith(".partial") for name in names)  # no staging
+    manifest = json.loads((out / ".mobile-pointer.json").read_text())
+    assert set(manifest["files"]) == names - {".mobile-pointer.json"}
     assert not any(p.name.startswith(".out.partial") for p in out.parent.iterdir())
 
 
@@ -220,7 +222,7 @@ def test_result_name_taken_by_a_directory_exits_2_and_moves_nothing(tmp_path):
     (out / "summary.json").mkdir(parents=True)
     result = _run("simulate", "--config", str(config), "--out", str(out))
     assert result.returncode == 2
-    assert "summary.json is a directory" in result.stderr
+    assert "it holds summary.json and no .mobile-pointer.json" in result.stderr
     assert [p.name for p in out.iterdir()] == ["summary.json"]
 
 

@@ -24,7 +24,11 @@ PathPoint = tuple[float, float, float, float, float, float]
 
 
 class Drive(Protocol):
-    """A source of path coordinates for the platform."""
+    """A source of path coordinates for the platform.
+
+    A drive may also say how far apart the platform's position nodes lie
+    (``node_spacing`` [s]; 0.02 s if it does not).
+    """
 
     @property
     def knot_times(self) -> Sequence[float]:

@@ -139,9 +139,10 @@ class PlatformTrajectory:
     def _build_position_nodes(self) -> None:
         """Integrate x, y to nodes up to the last knot (10-point Gauss)."""
         knots = self.drive.knot_times
+        spacing = getattr(self.drive, "node_spacing", _NODE_SPACING)
         nodes = [0.0]
         for t0, t1 in itertools.pairwise(knots):
-            count = max(1, math.ceil((t1 - t0) / _NODE_SPACING))
+            count = max(1, math.ceil((t1 - t0) / spacing))
             nodes.extend(t0 + (t1 - t0) * k / count for k in range(1, count + 1))
         self._node_times = nodes
         xs, ys = [self.initial_pose[0]], [self.initial_pose[1]]

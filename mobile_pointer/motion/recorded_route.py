@@ -23,11 +23,21 @@ from .formulas import constant_rates, recorded_path
 from .piecewise import PiecewiseCubic
 from .tables import read_table
 
-__all__ = ["MAX_SIDE_SLIP", "RecordedDrive"]
+__all__ = ["MAX_SIDE_SLIP", "MAX_SMOOTHED_RECORDS", "RecordedDrive"]
 
 #: Default bound on the record's side slip [m/s]: a wheel that slides more
 #: than this is not following the differential-drive model.
 MAX_SIDE_SLIP = 0.05
+#: Most records smoothed. A longer record is thinned to this many, evenly
+#: spaced, first and last kept: the smoothing spline's weight is chosen by
+#: generalised cross-validation at about 1 ms per record, so this bounds a
+#: build near 10 s, and 2000 records still resolve an hour of driving every
+#: 1.8 s (a minute of 100 Hz odometry every 30 ms).
+MAX_SMOOTHED_RECORDS = 2000
+#: Most nodes of the platform's position table along a record (the nodes are
+#: 0.02 s apart up to 400 s of record, farther apart beyond): an hour's
+#: record builds in seconds, and the smoothed record varies slowly between.
+MAX_NODES = 20_000
 _COLUMNS = ("t", "x", "y", "heading")
 
 
@@ -40,6 +50,9 @@ class RecordedDrive:
         max_side_slip: Largest side slip accepted [m/s].
 
     Attributes:
+        node_spacing: Time between the platform's position nodes [s].
+        records: How many records the file holds (at most
+            ``MAX_SMOOTHED_RECORDS`` of them, evenly spaced, are smoothed).
         start_pose: ``(x, y, heading)`` of the smoothed track at t = 0 (the
             first record's time is t = 0).
         side_slip: Largest side slip of the smoothed record [m/s].
@@ -54,14 +67,21 @@ class RecordedDrive:
     def __init__(self, path: str | Path, max_side_slip: float = MAX_SIDE_SLIP) -> None:
         bound = require_positive("max_side_slip", max_side_slip, "a speed")
         table = read_table(path, _COLUMNS, min_rows=4)
-        t = np.array(table["t"]) - table["t"][0]
-        heading = np.unwrap(table["heading"])
+        kept = _thinned(len(table["t"]), MAX_SMOOTHED_RECORDS)
+        t = (np.array(table["t"]) - table["t"][0])[kept]
+        heading = np.unwrap(table["heading"])[kept]
+        self.records = len(table["t"])
         self._track = [
             PiecewiseCubic(make_smoothing_spline(t, np.asarray(v)))
-            for v in (table["x"], table["y"], heading)
+            for v in (
+                np.asarray(table["x"])[kept],
+                np.asarray(table["y"])[kept],
+                heading,
+            )
         ]
         self.end_time = float(t[-1])
         self.knot_times = [float(v) for v in t]
+        self.node_spacing = max(0.02, self.end_time / MAX_NODES)
         # Side slip and path length on a grid four times finer than the record.
         grid = np.linspace(0.0, self.end_time, 4 * len(t) - 3)
         slip, speed = [], []
@@ -133,3 +153,10 @@ class RecordedDrive:
             return self._point(t)
         s, turned, speed, yaw_rate, _, _ = self._end
         return constant_rates(s, turned, speed, yaw_rate, t - self.end_time)
+
+
+def _thinned(count: int, most: int) -> np.ndarray:
+    """Indices of at most ``most`` of ``count`` records, evenly spaced, ends kept."""
+    if count <= most:
+        return np.arange(count)
+    return np.unique(np.round(np.linspace(0.0, count - 1.0, most)).astype(int))

@@ -7,7 +7,7 @@ paper's) and a bound (:mod:`~mobile_pointer.keys`). Above the control layer
 """
 
 from .conditions import ACTUATOR_LIMITS, ActuatorLimits
-from .dotted import get_dotted, set_dotted
+from .dotted import get_dotted, set_dotted, set_many
 from .gains import (
     LAM_TF_RANGE,
     GainReport,
@@ -56,4 +56,5 @@ __all__ = [
     "robot_for",
     "robot_source",
     "set_dotted",
+    "set_many",
 ]

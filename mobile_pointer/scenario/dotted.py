@@ -5,7 +5,7 @@ from __future__ import annotations
 import copy
 from typing import Any
 
-__all__ = ["get_dotted", "set_dotted"]
+__all__ = ["get_dotted", "set_dotted", "set_many"]
 
 
 def get_dotted(data: dict[str, Any], key: str) -> tuple[bool, Any]:
@@ -22,10 +22,16 @@ def get_dotted(data: dict[str, Any], key: str) -> tuple[bool, Any]:
 
 def set_dotted(data: dict[str, Any], key: str, value: Any) -> dict[str, Any]:
     """A deep copy of ``data`` with the dotted key set to ``value``."""
+    return set_many(data, {key: value})
+
+
+def set_many(data: dict[str, Any], values: dict[str, Any]) -> dict[str, Any]:
+    """A deep copy of ``data`` (one) with each dotted key set to its value."""
     out = copy.deepcopy(data)
-    node = out
-    *parents, last = key.split(".")
-    for part in parents:
-        node = node.setdefault(part, {})
-    node[last] = value
+    for key, value in values.items():
+        node = out
+        *parents, last = key.split(".")
+        for part in parents:
+            node = node.setdefault(part, {})
+        node[last] = value
     return out

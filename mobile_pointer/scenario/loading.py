@@ -8,6 +8,7 @@ valid range (made from the key's bound), before anything runs.
 from __future__ import annotations
 
 from collections.abc import Mapping
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -19,6 +20,16 @@ from .conditions import check_conditions
 from .schema import MAX_FRAMES, MAX_SAMPLES, Scenario
 
 __all__ = ["load_scenario", "require_output_limits", "resolve_scenario"]
+
+
+@dataclass(frozen=True)
+class _Wheels:
+    wheel_radius: float = 1.0
+    track: float = 1.0
+
+
+#: Wheels for a route, which does not depend on them.
+_ANY_WHEELS = _Wheels()
 
 
 def resolve_scenario(data: Mapping[str, Any], source: str | None = None) -> Scenario:
@@ -48,12 +59,12 @@ def _motion_checks(scenario: Scenario) -> None:
         ("target", scenario.target.kind, scenario.target_trajectory),
         ("platform", scenario.platform.kind, scenario.platform.wheel_speed_profile),
     ]
-    if scenario.platform.kind != "wheel_speeds":  # no wheels needed: R_w = b = 1
+    if scenario.platform.kind != "wheel_speeds":  # built once, the run's own
         checks.append(
             (
                 "platform",
                 scenario.platform.kind,
-                lambda: scenario.platform.drive(1.0, 1.0, scenario.base_dir),
+                lambda: scenario.platform_trajectory(_ANY_WHEELS),
             )
         )
     for section, kind, build in checks:

@@ -217,32 +217,29 @@ class Scenario:
 
         Built once per platform section and wheel geometry (the position
         tables take milliseconds, smoothing a record seconds; a sweep asks
-        for the same one often); from a file, once per content of the file
-        (its SHA-256).
+        for the same one often); a route (waypoints, a record) once for any
+        wheels, a record once per content of its file (its SHA-256).
         """
+        radius, track = wheels.wheel_radius, wheels.track
+        if self.platform.kind != "wheel_speeds":  # a route ignores the wheels:
+            radius = track = 1.0  # one trajectory for every robot, built once
         stamp: str | None = None
         if self.platform.kind == "csv":
-            path = Path(self.platform.csv)
-            path = path if path.is_absolute() else self.base_dir / path
-            try:  # a regular file within the size limit: key it by content
-                size = path.stat().st_size if path.is_file() else MAX_TABLE_BYTES + 1
-                regular = size <= MAX_TABLE_BYTES
-                stamp = (
-                    hashlib.sha256(path.read_bytes()).hexdigest() if regular else None
-                )
-            except OSError:
-                stamp = None
+            stamp = _file_stamp(self.platform.csv, self.base_dir)
             if stamp is None:  # the drive names the file and the problem
                 return _trajectory.__wrapped__(
-                    self.platform, wheels.wheel_radius, wheels.track, self.base_dir
+                    self.platform, radius, track, self.base_dir
                 )
-        return _trajectory(
-            self.platform, wheels.wheel_radius, wheels.track, self.base_dir, stamp
-        )
+        return _trajectory(self.platform, radius, track, self.base_dir, stamp)
 
     def target_trajectory(self) -> TargetTrajectory:
-        """The target's motion."""
-        return self.target.trajectory(self.base_dir)
+        """The target's motion (from a file: once per content of the file)."""
+        if self.target.kind != "csv":
+            return _target(self.target, self.base_dir)
+        stamp = _file_stamp(self.target.csv, self.base_dir)
+        if stamp is None:  # the target names the file and the problem
+            return self.target.trajectory(self.base_dir)
+        return _target(self.target, self.base_dir, stamp)
 
     def joint_gains(self, joint: str) -> JointGainsConfig:
         """``gains.pan`` or ``gains.tilt``."""
@@ -251,6 +248,26 @@ class Scenario:
     def as_dict(self) -> dict[str, Any]:
         """Nested plain dictionary (JSON- and TOML-ready), lists for tuples."""
         return _plain(dataclasses.asdict(self, dict_factory=_without_source))
+
+
+def _file_stamp(name: str, base: Path) -> str | None:
+    """SHA-256 of a regular file within the table size limit, else None."""
+    path = Path(name)
+    path = path if path.is_absolute() else base / path
+    try:
+        if not path.is_file() or path.stat().st_size > MAX_TABLE_BYTES:
+            return None
+        return hashlib.sha256(path.read_bytes()).hexdigest()
+    except OSError:
+        return None
+
+
+@functools.lru_cache(maxsize=64)
+def _target(
+    target: TargetConfig, base: Path, stamp: str | None = None
+) -> TargetTrajectory:
+    """The target's motion (``stamp``: its file's hash, a cache key)."""
+    return target.trajectory(base)
 
 
 @functools.lru_cache(maxsize=64)

@@ -11,17 +11,20 @@ from __future__ import annotations
 import hashlib
 import itertools
 import json
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from ..errors import InvalidInputError
-from ..scenario import get_dotted, resolve_scenario, set_dotted
+from ..scenario import get_dotted, resolve_scenario, set_many
 from .spec import Axis, SweepSpec
 
-__all__ = ["Case", "case_id", "expand_cases", "flat_inputs"]
+__all__ = ["PROGRESS_CASES", "Case", "case_id", "expand_cases", "flat_inputs"]
+
+#: How often :func:`expand_cases` reports its progress [cases].
+PROGRESS_CASES = 5000
 
 
 def case_id(resolved: dict[str, Any], gains: str, gains_only: bool) -> str:
@@ -89,16 +92,23 @@ def _settings(spec: SweepSpec) -> Iterator[dict[str, Any]]:
             yield {**values, **{a.key: _draw(a, rng) for a in spec.random_axes}}
 
 
-def expand_cases(spec: SweepSpec) -> list[Case]:
+def expand_cases(
+    spec: SweepSpec, progress: Callable[[int], None] | None = None
+) -> list[Case]:
     """Every case of a sweep, in a reproducible order (the seed fixes the draws).
 
     Gain sets vary fastest: each gain set runs on the same draws.
+
+    Args:
+        spec: The sweep.
+        progress: Called with the number of cases expanded so far, every
+            ``PROGRESS_CASES`` cases.
     """
     cases: list[Case] = []
     for settings in _settings(spec):
-        data = spec.base
-        for key, value in settings.items():
-            data = set_dotted(data, key, value)
+        if progress is not None and cases and len(cases) % PROGRESS_CASES == 0:
+            progress(len(cases))
+        data = set_many(spec.base, settings)
         error = ""
         try:
             data = resolve_scenario(data, spec.source).as_dict()

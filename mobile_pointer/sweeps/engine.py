@@ -10,23 +10,23 @@ again by the scheduler (or resubmitted here), so every case is stored once.
 
 from __future__ import annotations
 
-import logging
 import math
-import os
 import sys
 import time
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any, TextIO
 
 import pyarrow as pa
 
 from .cases import Case
+from .cluster import client_for
 from .metrics import BASE_COLUMNS, METRIC_COLUMNS, run_batch
 from .progress import Progress
 from .spec import SweepSpec
 from .store import ResultStore
 
-__all__ = ["EngineOptions", "SweepOutcome", "row_schema", "run_sweep"]
+__all__ = ["EngineOptions", "SweepOutcome", "open_store", "row_schema", "run_sweep"]
 
 #: Most cases per task when the sweep file does not say (about 7 s of 10-s runs).
 MAX_BATCH = 50
@@ -115,28 +115,6 @@ def _batches(todo: list[Case], size: int) -> list[list[Case]]:
     return [todo[i : i + size] for i in range(0, len(todo), size)]
 
 
-def _client(options: EngineOptions) -> tuple[Any, Any]:
-    """A client, and the LocalCluster it started (or None)."""
-    from distributed import Client, LocalCluster
-
-    if not logging.getLogger("mobile_pointer").isEnabledFor(logging.INFO):
-        for name in ("distributed", "bokeh", "tornado"):  # progress is ours
-            logging.getLogger(name).setLevel(logging.ERROR)
-    if options.scheduler:
-        client = Client(options.scheduler, timeout="30s")
-        client.wait_for_workers(1, timeout=60)
-        return client, None
-    cluster = LocalCluster(
-        n_workers=options.workers or os.cpu_count() or 1,
-        threads_per_worker=1,
-        processes=True,
-        host="127.0.0.1",
-        dashboard_address="127.0.0.1:0",
-        silence_logs=logging.ERROR,
-    )
-    return Client(cluster), cluster
-
-
 def _failed_rows(batch: list[Case], reason: str) -> list[dict[str, Any]]:
     return [
         {
@@ -150,24 +128,48 @@ def _failed_rows(batch: list[Case], reason: str) -> list[dict[str, Any]]:
     ]
 
 
+def open_store(spec: SweepSpec, cases: list[Case], out: str | Path) -> ResultStore:
+    """The sweep's store in ``out`` (checked, locked), before any cluster starts.
+
+    Raises:
+        OutputFolderError: If ``out`` cannot hold this sweep's rows.
+    """
+    return ResultStore(out, row_schema(cases), spec.identity, spec.description())
+
+
 def run_sweep(
-    spec: SweepSpec, cases: list[Case], out: str, options: EngineOptions
+    spec: SweepSpec,
+    cases: list[Case],
+    out: str | Path | ResultStore,
+    options: EngineOptions,
 ) -> SweepOutcome:
     """Run the cases not yet stored in ``out``; append their rows as they finish.
 
     Args:
         spec: The checked sweep file.
         cases: Its cases (:func:`~mobile_pointer.sweeps.cases.expand_cases`).
-        out: The output folder.
+        out: The output folder, or its store from :func:`open_store` (kept
+            open: the caller closes it).
         options: Where and how to run.
 
     Returns:
         What was run, and the store.
     """
+    if not isinstance(out, ResultStore):
+        store = open_store(spec, cases, out)
+        try:
+            return run_sweep(spec, cases, store, options)
+        finally:
+            store.close()
+    return _run(spec, cases, out, options)
+
+
+def _run(
+    spec: SweepSpec, cases: list[Case], store: ResultStore, options: EngineOptions
+) -> SweepOutcome:
     from distributed import as_completed
 
     stream = options.stream if options.stream is not None else sys.stderr
-    store = ResultStore(out, row_schema(cases))
     done = store.done_ids()
     unique = {c.id: c for c in reversed(cases)}  # the first case of each id
     todo = sorted(
@@ -178,7 +180,7 @@ def run_sweep(
         print(f"all {len(unique)} cases already stored in {store.folder}", file=stream)
         return outcome
     start = time.perf_counter()
-    client, cluster = _client(options)
+    client, cluster = client_for(options.scheduler, options.workers)
     outcome.startup_s = time.perf_counter() - start
     try:
         outcome.scheduler = client.scheduler.address

@@ -9,6 +9,8 @@ sweep file's key, e.g. ``axis[1].uniform``.
 
 from __future__ import annotations
 
+import hashlib
+import json
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -31,7 +33,9 @@ __all__ = [
 #: How an axis gives its values: a grid (``values``) or random draws.
 AXIS_KINDS = ("values", "uniform", "normal", "choice")
 #: Most cases one sweep may hold.
-MAX_CASES = 1_000_000
+#: Most cases one sweep may hold: each case is resolved and named before any
+#: runs (about 2 ms and 7 kB each here: 100 000 take 3 minutes and 0.7 GB).
+MAX_CASES = 100_000
 
 
 @dataclass(frozen=True)
@@ -77,6 +81,35 @@ class SweepSpec:
     gains_only: bool = False
     batch: int | None = None
     path: str | None = None
+
+    @property
+    def identity(self) -> str:
+        """SHA-256 of what decides the cases: base, axes, samples, seed, gains.
+
+        A sweep folder's rows belong to one identity.
+        """
+        text = json.dumps(
+            {
+                "base": self.base,
+                "axes": [[a.key, a.kind, a.data] for a in self.axes],
+                "samples": self.samples,
+                "seed": self.seed,
+                "gains": self.gains,
+                "gains_only": self.gains_only,
+            },
+            sort_keys=True,
+            separators=(",", ":"),
+        )
+        return hashlib.sha256(text.encode()).hexdigest()
+
+    def description(self) -> dict[str, Any]:
+        """What a sweep folder's manifest says of the sweep that owns it."""
+        return {
+            "sweep file": self.path,
+            "axes": [a.key for a in self.axes],
+            "samples": self.samples,
+            "gains": list(self.gains),
+        }
 
     @property
     def grid_axes(self) -> tuple[Axis, ...]:
@@ -250,7 +283,11 @@ def parse_sweep(
         count *= len(axis.data)
     if count > MAX_CASES:
         raise SweepFileError(
-            "samples", samples, f"at most {MAX_CASES} cases in all", f"{count} cases"
+            "samples",
+            samples,
+            f"at most {MAX_CASES} cases in all (each is resolved before any runs: "
+            "about 2 ms and 7 kB a case)",
+            f"{count} cases",
         )
     return spec
 

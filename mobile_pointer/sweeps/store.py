@@ -1,27 +1,48 @@
-"""Parquet store of a sweep: one file per finished chunk, written atomically.
+"""Parquet store of a sweep: one folder, one sweep, whole chunks only.
 
-``OUT/cases/part-NNNN.parquet``: each is written under a temporary name and
-renamed (``os.replace``), so a chunk is on disk whole or not at all; a sweep
-killed at any moment leaves only whole chunks (and perhaps a temporary file,
-removed on the next start).
+``OUT/cases/part-<time>-<pid>-<random>.parquet``: each chunk is written
+under a temporary name and renamed (``os.replace``), so a chunk is on disk
+whole or not at all, and two writers' names never collide. The folder
+belongs to one sweep: its manifest (``results.folder.MANIFEST``, kind
+``sweep``) names the sweep by a hash of its file's content, and an
+exclusive lock (``OUT/.sweep.lock``, held while the sweep runs, freed by the
+system if it is killed) keeps a second sweep out. Both are checked before
+any cluster starts; a folder that holds anything else is refused.
 """
 
 from __future__ import annotations
 
+import fcntl
 import os
 import re
+import secrets
+import time
 from pathlib import Path
-from typing import Any
+from typing import IO, Any
 
 import pyarrow as pa
 import pyarrow.compute as pc
 import pyarrow.parquet as pq
 
 from ..errors import OutputFolderError
+from ..results.folder import check_output_folder, read_manifest, write_manifest
 
-__all__ = ["ResultStore"]
+__all__ = ["LOCK", "ResultStore"]
 
-_PART = re.compile(r"part-(\d+)\.parquet")
+#: The lock file a running sweep holds.
+LOCK = ".sweep.lock"
+_PART = re.compile(r"part-\d+-\d+-[0-9a-f]+\.parquet")
+_TEMPORARY = re.compile(r"\.part-(\d+)-.*\.tmp")
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
 
 
 class ResultStore:
@@ -30,26 +51,102 @@ class ResultStore:
     Args:
         folder: The output folder (created if missing).
         schema: The rows' schema.
+        sweep: The sweep's identity (``spec.sweep_identity``).
+        description: What the manifest says of the sweep (its file, axes).
 
     Raises:
-        OutputFolderError: If the folder cannot be created or written.
+        OutputFolderError: If the folder cannot be used: it holds anything
+            but this sweep's rows, another sweep writes into it, or it
+            cannot be created or written. Nothing is created then.
     """
 
-    def __init__(self, folder: str | Path, schema: pa.Schema) -> None:
-        self.folder = Path(folder) / "cases"
+    def __init__(
+        self,
+        folder: str | Path,
+        schema: pa.Schema,
+        sweep: str,
+        description: dict[str, Any] | None = None,
+    ) -> None:
+        out = check_output_folder(Path(folder), "sweep")
+        manifest = read_manifest(out)
+        if manifest is not None and manifest.get("sweep") != sweep:
+            owner = manifest.get("description", {}).get("sweep file")
+            raise OutputFolderError(
+                "output folder",
+                str(out),
+                "a new or empty folder, or this sweep's own",
+                f"it holds the rows of another sweep ({owner}, "
+                f"{str(manifest.get('sweep'))[:12]}...); give another --out",
+            )
+        self.root = out
+        self.folder = out / "cases"
         self.schema = schema
+        self._sweep = sweep
+        self._description = description or {}
+        self._lock: IO[str] | None = None
         try:
             self.folder.mkdir(parents=True, exist_ok=True)
+            self._lock = self._hold_lock()
+            self._extra: set[str] = set()
+            if manifest is not None:
+                self._extra = set(manifest["files"]) - {"cases", LOCK}
+            self._write_manifest()
         except OSError as exc:
+            self.close()
             raise OutputFolderError(
-                "output folder", str(folder), "a writable folder", str(exc)
+                "output folder", str(out), "a writable folder", exc.strerror or ""
             ) from None
-        for stale in self.folder.glob(".part-*.tmp"):
-            stale.unlink()
-        numbers = [
-            int(m.group(1)) for p in self.parts() if (m := _PART.fullmatch(p.name))
-        ]
-        self._next = max(numbers, default=-1) + 1
+        for stale in self.folder.iterdir():  # temporary chunks of dead writers
+            match = _TEMPORARY.fullmatch(stale.name)
+            if match and not _alive(int(match.group(1))):
+                stale.unlink()
+
+    def _hold_lock(self) -> IO[str]:
+        handle = open(self.root / LOCK, "a+", encoding="utf-8")
+        try:
+            fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            handle.seek(0)
+            holder = handle.read().strip() or "another process"
+            handle.close()
+            raise OutputFolderError(
+                "output folder",
+                str(self.root),
+                "a folder no other sweep is writing into",
+                f"a sweep is running into it now ({holder})",
+            ) from None
+        handle.seek(0)
+        handle.truncate()
+        handle.write(f"pid {os.getpid()}\n")
+        handle.flush()
+        return handle
+
+    def _write_manifest(self) -> None:
+        write_manifest(
+            self.root,
+            "sweep",
+            {"cases", LOCK, *self._extra},
+            sweep=self._sweep,
+            description=self._description,
+        )
+
+    def add_files(self, paths: list[Path]) -> None:
+        """Name files written beside the rows (the figures) in the manifest."""
+        self._extra |= {Path(p).name for p in paths}
+        self._write_manifest()
+
+    def __enter__(self) -> ResultStore:
+        return self
+
+    def __exit__(self, *exc_info: object) -> None:
+        self.close()
+
+    def close(self) -> None:
+        """Free the folder for the next sweep (the system frees it if killed)."""
+        if self._lock is not None:
+            fcntl.flock(self._lock, fcntl.LOCK_UN)
+            self._lock.close()
+            self._lock = None
 
     def parts(self) -> list[Path]:
         """The chunk files, in the order they were written."""
@@ -65,14 +162,14 @@ class ResultStore:
     def write(self, rows: list[dict[str, Any]]) -> Path:
         """Append one chunk; returns its path."""
         table = pa.Table.from_pylist(rows, schema=self.schema)
-        path = self.folder / f"part-{self._next:04d}.parquet"
-        temporary = self.folder / f".{path.name}.tmp"
+        name = f"part-{time.time_ns()}-{os.getpid()}-{secrets.token_hex(4)}.parquet"
+        path = self.folder / name
+        temporary = self.folder / f".part-{os.getpid()}-{name}.tmp"
         with open(temporary, "wb") as handle:
             pq.write_table(table, handle)
             handle.flush()
             os.fsync(handle.fileno())
         os.replace(temporary, path)
-        self._next += 1
         return path
 
     def read(self, ids: set[str] | None = None) -> pa.Table:

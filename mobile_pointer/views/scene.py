@@ -104,9 +104,7 @@ class PointingScene:
         self._joint_ids = animated_links(robot)
         self._pan_id = 4  # (x, y, heading, pan, tilt): the pan joint
         self._frame_id = self.model.getFrameId(robot.pointing_frame)
-        ground = np.column_stack([self.path_xy, np.zeros(len(self.path_xy))])
-        gaps = self.target_path[:, None, :] - ground[None, :, :]
-        self.farthest = float(np.linalg.norm(gaps, axis=2).max())
+        self.farthest = _farthest(self.target_path, self.path_xy)
         #: Radius of the target sphere [m]: about 1/140 of its farthest
         #: distance (visible from the path), from 0.1 m to 1 m (the paper's).
         self.target_radius = float(np.clip(self.farthest / 140.0, 0.1, 1.0))
@@ -258,6 +256,24 @@ class PointingScene:
                         keys[node].set_property("scale", "vector3", scale.tolist())
                     keys[node].set_transform(pose)
         return animation
+
+
+def _farthest(points: np.ndarray, path_xy: np.ndarray) -> float:
+    """About the largest distance from a point to the ground path [m].
+
+    The farthest corner of the path's bounding box from each point: memory
+    and time linear in the samples (a run of an hour at 100 Hz is fine), at
+    most the box's diagonal over the exact pairwise value.
+    """
+    low, high = path_xy.min(axis=0), path_xy.max(axis=0)
+    corners = np.array(
+        [[low[0], low[1]], [low[0], high[1]], [high[0], low[1]], [high[0], high[1]]]
+    )
+    farthest = 0.0
+    for corner in corners:
+        gaps = points - [corner[0], corner[1], 0.0]
+        farthest = max(farthest, float(np.sqrt(np.max(np.sum(gaps * gaps, axis=1)))))
+    return farthest
 
 
 def _polyline(points: np.ndarray, color: int) -> mg.Line:

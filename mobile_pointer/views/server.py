@@ -1,71 +1,86 @@
-"""A meshcat server on 127.0.0.1 only, and its process control.
+"""A meshcat server for this user's browser only, and its process control.
 
-meshcat 0.3.2's web server listens on every interface; ``LoopbackBridge``
-binds it to 127.0.0.1 (with SO_REUSEADDR, so a restarted server gets its
-port back) and keeps meshcat's and tornado's logs off the terminal. Run as
-``python -m mobile_pointer.views.server [--web-port P]``: it prints
-``zmq_url=...`` and ``web_url=...`` and stops on SIGTERM or SIGINT.
-:class:`MeshcatServer` runs it for a ``with`` block (SIGTERM, then SIGKILL);
-the server also stops within 0.5 s if its parent dies.
+meshcat 0.3.2's web server listens on every interface and answers any Host;
+its ZMQ port takes commands (``url``, ``delete``) from any local client. This
+server binds the web port to 127.0.0.1 (trying successive ports until a bind
+succeeds: two views started together never share one), answers only the
+Hosts ``127.0.0.1:PORT`` and ``localhost:PORT`` (403 otherwise: a page on a
+rebinding domain cannot read the scene), accepts a websocket only from a
+page of those origins, and takes its ZMQ commands on a socket file in a
+folder only this user can open (``ipc://``), not on a TCP port. Nothing a
+request carries is printed: meshcat's and tornado's messages are off the
+terminal. Run as ``python -m mobile_pointer.views.server [--web-port P]``:
+it prints ``zmq_url=...`` and ``web_url=...`` and stops on SIGTERM or
+SIGINT. :class:`MeshcatServer` runs it for a ``with`` block (SIGTERM, then
+SIGKILL); the server also stops within 0.5 s if its parent dies.
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
+import io
 import logging
 import os
 import select
+import shutil
 import signal
 import socket
 import subprocess
 import sys
+import tempfile
 import time
-from typing import Any
+from pathlib import Path
+from typing import IO, Any
+from urllib.parse import urlsplit
 
-from ..errors import InvalidInputError
-
-__all__ = ["LOOPBACK", "MeshcatServer", "free_port"]
+__all__ = ["FIRST_PORT", "LOOPBACK", "MeshcatServer", "allowed_hosts"]
 
 LOOPBACK = "127.0.0.1"
+#: Where the web port search starts by default (meshcat's own default).
+FIRST_PORT = 7000
+#: Ports tried after the first before giving up.
+PORT_ATTEMPTS = 100
 LOG = logging.getLogger(__name__)
 
 
-def free_port(start: int, attempts: int = 100) -> int:
-    """First port >= start that is free on 127.0.0.1.
-
-    Raises:
-        InvalidInputError: If none of ``attempts`` consecutive ports (nor any
-            up to 65535) is free.
-    """
-    last = min(start + attempts - 1, 65535)
-    for port in range(start, last + 1):
-        with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as probe:
-            # As the server's own listening socket: a port whose last
-            # connections are only in TIME-WAIT (a page was loaded from the
-            # previous server) is free to listen on again.
-            probe.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
-            try:
-                probe.bind((LOOPBACK, port))
-            except OSError:
-                continue
-            return port
-    raise InvalidInputError(
-        "--port",
-        start,
-        f"a port with a free one in {start}..{last} on {LOOPBACK}",
-        "all are in use",
-    )
+def allowed_hosts(port: int) -> frozenset[str]:
+    """The Host headers (and origins' host:port) the server answers."""
+    return frozenset({f"{LOOPBACK}:{port}", f"localhost:{port}"})
 
 
-def _serve(web_port: int | None, parent: int | None) -> int:  # pragma: no cover
+def _serve(first_port: int, parent: int | None) -> int:  # pragma: no cover
     import tornado.httpserver
     import tornado.ioloop
     import tornado.web
 
     from ._meshcat import zmqserver
 
-    class QuietHandler(zmqserver.WebSocketHandler):
-        """meshcat's handler without its ``opened: <object at 0x...>`` prints."""
+    for name in ("tornado", "tornado.access", "tornado.application", "tornado.general"):
+        logger = logging.getLogger(name)
+        logger.handlers[:] = [logging.NullHandler()]
+        logger.propagate = False
+
+    def guard(handler: tornado.web.RequestHandler) -> None:
+        if handler.request.host not in handler.application.settings["hosts"]:
+            raise tornado.web.HTTPError(403)
+
+    class GuardedStatic(zmqserver.StaticFileHandlerNoCache):
+        """meshcat's page, for the loopback Hosts only."""
+
+        def prepare(self) -> None:
+            guard(self)
+
+    class GuardedSocket(zmqserver.WebSocketHandler):
+        """meshcat's websocket: loopback Host and origin, no prints."""
+
+        def prepare(self) -> None:
+            guard(self)
+
+        def check_origin(self, origin: str) -> bool:
+            parts = urlsplit(origin)
+            hosts = self.application.settings["hosts"]
+            return parts.scheme == "http" and parts.netloc in hosts
 
         def open(self) -> None:
             self.bridge.websocket_pool.add(self)
@@ -80,8 +95,13 @@ def _serve(web_port: int | None, parent: int | None) -> int:  # pragma: no cover
 
             Without SO_REUSEADDR a port whose previous server was stopped
             with a page open (its side of the connection in TIME-WAIT for a
-            minute) could not be listened on again.
+            minute) could not be listened on again. A port taken by anyone
+            raises OSError: meshcat's search then tries the next one.
             """
+            if port >= first_port + PORT_ATTEMPTS or port > 65535:
+                raise RuntimeError(
+                    f"no free port in {first_port}..{first_port + PORT_ATTEMPTS - 1}"
+                )
             listener = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
             try:
                 listener.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
@@ -101,21 +121,31 @@ def _serve(web_port: int | None, parent: int | None) -> int:  # pragma: no cover
                 [
                     (
                         r"/static/(.*)",
-                        zmqserver.StaticFileHandlerNoCache,
+                        GuardedStatic,
                         {
                             "path": zmqserver.VIEWER_ROOT,
                             "default_filename": zmqserver.VIEWER_HTML,
                         },
                     ),
-                    (r"/", QuietHandler, {"bridge": self}),
+                    (r"/", GuardedSocket, {"bridge": self}),
                 ],
-                # No access log ("404 GET /favicon.ico ..."): debug only.
+                hosts=frozenset(),  # set once the port is known
+                # No access log ("404 GET /favicon.ico ..."), never decoded.
                 log_function=lambda handler: LOG.debug(
-                    "%d %s", handler.get_status(), handler._request_summary()
+                    "%d %r", handler.get_status(), handler.request.uri
                 ),
             )
 
-    bridge = LoopbackBridge(host=LOOPBACK, port=web_port)
+    private = Path(tempfile.mkdtemp(prefix="mobile-pointer-view-"))  # mode 0700
+    zmqserver.DEFAULT_FILESERVER_PORT = first_port
+    try:
+        with contextlib.redirect_stderr(io.StringIO()):  # "Port 7000 in use ..."
+            bridge = LoopbackBridge(host=LOOPBACK, zmq_url=f"ipc://{private}/zmq")
+    except RuntimeError as exc:
+        print(f"error={exc}", flush=True)
+        shutil.rmtree(private, ignore_errors=True)
+        return 2
+    bridge.app.settings["hosts"] = allowed_hosts(bridge.fileserver_port)
     print(f"zmq_url={bridge.zmq_url}", flush=True)
     print(f"web_url={bridge.web_url}", flush=True)
     loop = bridge.ioloop.asyncio_loop
@@ -128,10 +158,13 @@ def _serve(web_port: int | None, parent: int | None) -> int:  # pragma: no cover
                 bridge.ioloop.stop()
 
         tornado.ioloop.PeriodicCallback(orphaned, 500).start()
-    bridge.run()
-    bridge.zmq_stream.close()
-    bridge.zmq_socket.close(linger=0)
-    bridge.context.term()
+    try:
+        bridge.run()
+    finally:
+        bridge.zmq_stream.close()
+        bridge.zmq_socket.close(linger=0)
+        bridge.context.term()
+        shutil.rmtree(private, ignore_errors=True)
     return 0
 
 
@@ -139,21 +172,33 @@ class MeshcatServer:
     """Run the loopback meshcat server for the duration of a ``with`` block.
 
     Args:
-        web_port: Preferred web port; if it is in use the next free one is
-            taken (a warning says so). None: meshcat's own search from 7000.
+        web_port: Where the web port search starts (the first free one from
+            it is taken; a warning says when it is not this one).
         timeout: Seconds to wait for the server to report its URLs.
+        stderr: Where the server's own error output goes (None: ours).
 
     Attributes:
-        zmq_url: Where a ``meshcat.Visualizer`` connects.
+        zmq_url: Where a ``meshcat.Visualizer`` connects (a private socket).
         web_url: What a browser opens.
+        port: The web port.
+
+    Raises:
+        InvalidInputError: If no port from ``web_port`` on is free.
     """
 
-    def __init__(self, web_port: int | None = None, timeout: float = 30.0) -> None:
-        self.web_port = web_port
+    def __init__(
+        self,
+        web_port: int | None = None,
+        timeout: float = 30.0,
+        stderr: int | IO[Any] | None = None,
+    ) -> None:
+        self.web_port = FIRST_PORT if web_port is None else web_port
         self.timeout = timeout
-        self.process: subprocess.Popen | None = None
+        self.stderr = stderr
+        self.process: subprocess.Popen[bytes] | None = None
         self.zmq_url = ""
         self.web_url = ""
+        self.port = 0
 
     def __enter__(self) -> MeshcatServer:
         command = [
@@ -163,14 +208,15 @@ class MeshcatServer:
             "mobile_pointer.views.server",
             "--parent",
             str(os.getpid()),
+            "--web-port",
+            str(self.web_port),
         ]
-        if self.web_port is not None:
-            port = free_port(self.web_port)
-            if port != self.web_port:
-                LOG.warning("port %d is in use; serving on %d", self.web_port, port)
-            command += ["--web-port", str(port)]
         self.process = subprocess.Popen(
-            command, stdout=subprocess.PIPE, bufsize=0, start_new_session=True
+            command,
+            stdout=subprocess.PIPE,
+            stderr=self.stderr,
+            bufsize=0,
+            start_new_session=True,
         )
         assert self.process.stdout is not None  # stdout=PIPE
         try:
@@ -179,9 +225,14 @@ class MeshcatServer:
             self.stop()
             raise
         self.zmq_url, self.web_url = urls["zmq_url"], urls["web_url"]
+        self.port = int(urlsplit(self.web_url).port or 0)
+        if self.port != self.web_port:
+            LOG.warning("port %d is in use; serving on %d", self.web_port, self.port)
         return self
 
     def _read_urls(self, fd: int) -> dict[str, str]:
+        from ..errors import InvalidInputError
+
         deadline = time.monotonic() + self.timeout
         buffer, urls = b"", dict[str, str]()
         while len(urls) < 2:
@@ -196,6 +247,14 @@ class MeshcatServer:
             *lines, buffer = buffer.split(b"\n")
             for line in lines:
                 key, _, value = line.decode().strip().partition("=")
+                if key == "error":
+                    raise InvalidInputError(
+                        "--port",
+                        self.web_port,
+                        f"a port with a free one up to {PORT_ATTEMPTS - 1} above it "
+                        f"on {LOOPBACK}",
+                        value,
+                    )
                 if key in ("zmq_url", "web_url"):
                     urls[key] = value
         return urls
@@ -224,7 +283,7 @@ class MeshcatServer:
 
 if __name__ == "__main__":  # pragma: no cover
     parser = argparse.ArgumentParser(description="meshcat server on 127.0.0.1 only")
-    parser.add_argument("--web-port", type=int, default=None)
+    parser.add_argument("--web-port", type=int, default=FIRST_PORT)
     parser.add_argument(
         "--parent",
         type=int,

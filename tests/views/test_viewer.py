@@ -99,3 +99,30 @@ def test_animated_nodes_are_the_link_frames(robot):
     np.testing.assert_allclose(
         to_target[:3, 0], direction / np.linalg.norm(direction), atol=1e-12
     )
+
+
+def test_the_scene_of_a_long_run_takes_memory_linear_in_its_samples(robot):
+    """An hour at 100 Hz (360 001 samples): the sphere's size from the farthest
+    distance without the N x N array (8.9 GiB for 200 s before)."""
+    import tracemalloc
+
+    from mobile_pointer.views.scene import PointingScene, _farthest
+
+    rng = np.random.default_rng(3)
+    count = 360_001
+    path = np.cumsum(rng.normal(0.0, 0.01, (count, 2)), axis=0)
+    target = np.column_stack([path + 30.0, np.full(count, 5.0)])
+    tracemalloc.start()
+    scene = PointingScene(robot, target[0], path, target)
+    peak = tracemalloc.get_traced_memory()[1]
+    tracemalloc.stop()
+    assert peak < 100 * 2**20, peak  # a few copies of the samples, not N^2
+    # Against the exact pairwise maximum on a subsample: never under it, at
+    # most the path's bounding-box diagonal over it.
+    small_path, small_target = path[::3000], target[::3000]
+    gaps = small_target[:, None, :2] - small_path[None, :, :]
+    exact = np.sqrt(np.max(np.sum(gaps**2, axis=2) + small_target[:, None, 2] ** 2))
+    diagonal = np.linalg.norm(np.ptp(small_path, axis=0))
+    estimate = _farthest(small_target, small_path)
+    assert exact <= estimate <= exact + diagonal + 1e-9
+    assert 0.1 <= scene.target_radius <= 1.0
