@@ -41,9 +41,10 @@ def _emit(document: dict[str, Any], as_json: bool, text: Callable[[], str]) -> N
 
 def _cmd_check(args: argparse.Namespace) -> int:
     from .paper import cross_check, format_report
-    from .robot import load_robot
+    from .robot import PaperRobot, load_robot
 
-    report = cross_check(load_robot(args.urdf), samples=args.samples, seed=args.seed)
+    robot = load_robot() if args.urdf is None else PaperRobot(Path(args.urdf))
+    report = cross_check(robot, samples=args.samples, seed=args.seed)
     _emit(report, args.json, lambda: format_report(report))
     return EXIT_OK
 
@@ -60,14 +61,19 @@ def _scenario(args: argparse.Namespace, override_gains: bool = True) -> Any:
 
 
 def _robot(args: argparse.Namespace, scenario: Any) -> Any:
-    """``--robot``, else ``--urdf``, else the scenario's ``robot.config``."""
-    from .robot import load_robot
+    """``--robot``, else ``--urdf``, else the scenario's ``robot.config``.
+
+    ``--urdf`` is always a URDF laid out as the paper's; ``--robot`` a name
+    or a robot config.
+    """
+    from .robot import PaperRobot, load_robot
     from .scenario import robot_for
 
-    choice = getattr(args, "robot", None) or getattr(args, "urdf", None)
-    if choice is None:
-        return robot_for(scenario)
-    return load_robot(choice)
+    if getattr(args, "robot", None):
+        return load_robot(args.robot)
+    if getattr(args, "urdf", None):
+        return PaperRobot(Path(args.urdf))
+    return robot_for(scenario)
 
 
 def _cmd_simulate(args: argparse.Namespace) -> int:

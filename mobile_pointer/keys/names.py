@@ -30,17 +30,27 @@ class Choice(Spec):
 
 @dataclass(frozen=True)
 class Text(Spec):
-    """A string of at most ``most`` characters (a name or a file path)."""
+    """A string of at most ``most`` characters (a name or a file path).
+
+    Attributes:
+        what: What the string is, for messages.
+        most: Longest string accepted.
+        empty: Whether the empty string is accepted (a path left unset).
+    """
 
     what: str
     most: int = 4096
+    empty: bool = True
 
     def describe(self) -> str:  # noqa: D102
-        return f"{self.what} (a string of at most {self.most} characters)"
+        size = "a non-empty string" if not self.empty else "a string"
+        return f"{self.what} ({size} of at most {self.most} characters)"
 
     def convert(self, value: Any) -> tuple[Any, str]:  # noqa: D102
         if not isinstance(value, str):
             return None, "not a string"
+        if not value and not self.empty:
+            return None, "empty"
         if len(value) > self.most or "\0" in value:
             return None, "too long"
         return value, ""

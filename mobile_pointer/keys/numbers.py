@@ -136,7 +136,8 @@ class Integer(Spec):
             return None, "not an integer" if number(value) is not None else (
                 "not a number"
             )
-        if not self.bound.holds(float(value)):
+        converted = number(value)  # a 400-digit integer is an infinite float
+        if converted is None or not self.bound.holds(converted):
             return None, "out of range"
         return value, ""
 

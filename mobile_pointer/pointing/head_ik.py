@@ -80,6 +80,7 @@ class HeadPointingIK:
         self._pan_joint = self.model.getJointId(self.model.names[4])
         self._last: Joints[float] | None = None
         self._tilt_up = self._tilt_sign()
+        self._pan_sign, self._pan_offset = self._pan_layout()
         self._q = np.zeros(5)
 
     def _frame(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -103,6 +104,24 @@ class HeadPointingIK:
             raised.append(float((rotation @ self.axis)[2]))
         return 1.0 if raised[1] > raised[0] else -1.0
 
+    def _pan_layout(self) -> tuple[float, float]:
+        """How pan turns the pointing axis: its sense, and its azimuth at 0.
+
+        +1 if a positive pan turns the axis counter-clockwise (a pan axis
+        along +z), -1 if clockwise (along -z); the axis's azimuth at pan 0
+        (0 for a head that looks ahead at rest).
+        """
+        q = np.zeros(5)
+        azimuths = []
+        for pan in (0.0, 1e-3):
+            q[3] = pan
+            rotation, _, _ = self._frame(q)
+            direction = rotation @ self.axis
+            azimuths.append(math.atan2(direction[1], direction[0]))
+        turned = wrap_angle(azimuths[1] - azimuths[0])
+        offset = azimuths[0] if abs(azimuths[0]) > 1e-9 else 0.0
+        return (1.0 if turned >= 0.0 else -1.0), offset
+
     def _initial_guess(self, q: np.ndarray, target: np.ndarray) -> tuple[float, float]:
         """Azimuth and elevation of the target seen from the pan joint."""
         qp = self.robot.to_pinocchio(q)
@@ -110,8 +129,11 @@ class HeadPointingIK:
         pan_frame = self.data.oMi[self._pan_joint]
         d = target - pan_frame.translation
         heading = q[2]
+        azimuth = math.atan2(d[1], d[0]) - heading
+        if self._pan_offset or self._pan_sign < 0.0:  # a head not looking ahead
+            azimuth = self._pan_sign * (azimuth - self._pan_offset)
         return (
-            wrap_angle(math.atan2(d[1], d[0]) - heading),
+            wrap_angle(azimuth),
             self._tilt_up * math.atan2(d[2], math.hypot(d[0], d[1])),
         )
 

@@ -2,19 +2,16 @@
 
 Design (Linux): the new set is built in a sibling staging folder
 ``.<name>.partial-<pid>-XXXX`` and exchanged with the output folder by one
-``renameat2(RENAME_EXCHANGE)`` (through ctypes on libc); the staging path
-then holds the old set, which is removed. A new output folder is a
-``renameat2(RENAME_NOREPLACE)``, so two runs into one new folder never lose
-a set: the second exchanges with the first. Where the exchange is
-unsupported (another OS, or a file system without it) the old folder is
-first renamed aside and the new one renamed in: a reader may then find no
-folder for an instant, but never a mix. Staging folders of runs that were
-killed (their process is gone) are removed by the next run.
+``renameat2(RENAME_EXCHANGE)`` (ctypes on libc), then removed; a new
+folder is a ``renameat2(RENAME_NOREPLACE)``, so two runs into one new folder
+never lose a set. Without the exchange (another OS or file system) the old
+folder is renamed aside first: a reader may find none for an instant, never
+a mix. Staging folders of killed runs are removed by the next run.
 
-Because the folder is replaced, an existing one must prove it holds only
-what this tool wrote: a manifest (``MANIFEST``) that the writer leaves,
-naming its kind (results or a sweep) and every file. A folder without it,
-or with a file it does not list, is refused before any work.
+An existing folder must prove it holds only what this tool wrote: the
+manifest (``MANIFEST``) the writer leaves names its kind (results or a
+sweep) and every file; a folder without it, or with a file it does not
+list, is refused before any work.
 """
 
 from __future__ import annotations

@@ -12,6 +12,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from pathlib import Path
+from xml.etree import ElementTree
 
 import numpy as np
 import pinocchio as pin
@@ -23,7 +24,11 @@ from .base import Robot
 from .parameters import joint_limits
 from .spec import RobotSpec, load_spec
 
-__all__ = ["HeadRobot", "load_head_robot"]
+__all__ = ["MAX_PAN_TILT", "HeadRobot", "load_head_robot"]
+
+#: Largest angle between the pan axis and the vertical [rad] (30 degrees): a
+#: head pans about the near vertical (the IK starts from the target's azimuth).
+MAX_PAN_TILT = math.radians(30.0)
 
 
 def _base_model() -> tuple[pin.Model, int]:
@@ -58,9 +63,7 @@ class HeadRobot(Robot):
         self.spec = spec
         self.name = spec.name
         self.urdf_path = Path(spec.urdf)
-        self.urdf = yourdfpy.URDF.load(
-            str(spec.urdf), build_scene_graph=False, load_meshes=False
-        )
+        self.urdf = _read_urdf(self.urdf_path)
         try:
             full, visual = pin.buildModelsFromUrdf(
                 str(spec.urdf),
@@ -73,21 +76,14 @@ class HeadRobot(Robot):
             ) from None
         where = spec.source or spec.name
         for key in ("pan_joint", "tilt_joint"):
-            joint = getattr(spec, key)
-            if not full.existJointName(joint):
-                movable = sorted(n for n in full.names[1:])
-                raise RobotDescriptionError(
-                    f"{where}: {key}", f"no joint '{joint}'; joints are {movable}"
-                )
+            self._require_moving(full, getattr(spec, key), f"{where}: {key}")
         for joint in spec.posture:
-            if not full.existJointName(joint):
-                raise RobotDescriptionError(
-                    f"{where}: posture.{joint}", "no such joint"
-                )
+            self._require_moving(full, joint, f"{where}: posture.{joint}")
         if not full.existFrame(spec.pointing_frame):
             raise RobotDescriptionError(
                 f"{where}: pointing_frame", f"no frame '{spec.pointing_frame}'"
             )
+        self._check_chain(full, where)
         root = full.frames[1].name if full.nframes > 1 else ""
         if spec.base_link != root:
             raise RobotDescriptionError(
@@ -168,20 +164,63 @@ class HeadRobot(Robot):
             self.name, "the hand-derived model (Eqs. 14-17) is the paper robot's only"
         )
 
+    def _require_moving(self, full: pin.Model, joint: str, key: str) -> None:
+        """``joint`` is one of the URDF's moving joints (fixed ones are frames)."""
+        if full.existJointName(joint):
+            return
+        urdf_joint = self.urdf.joint_map.get(joint)
+        if urdf_joint is not None:
+            raise RobotDescriptionError(
+                key, f"'{joint}' is a {urdf_joint.type} joint, not a moving one"
+            )
+        movable = sorted(n for n in full.names[1:])
+        raise RobotDescriptionError(key, f"no joint '{joint}'; joints are {movable}")
+
+    def _check_chain(self, full: pin.Model, where: str) -> None:
+        """Tilt rides on pan, and the pointing frame on tilt."""
+        pan = full.getJointId(self.spec.pan_joint)
+        tilt = full.getJointId(self.spec.tilt_joint)
+        if pan not in _ancestors(full, tilt):
+            raise RobotDescriptionError(
+                f"{where}: tilt_joint",
+                f"'{self.spec.tilt_joint}' must be moved by the pan joint "
+                f"'{self.spec.pan_joint}' (a joint below it in the URDF's tree)",
+            )
+        frame = full.frames[full.getFrameId(self.spec.pointing_frame)]
+        if tilt not in (frame.parentJoint, *_ancestors(full, frame.parentJoint)):
+            raise RobotDescriptionError(
+                f"{where}: pointing_frame",
+                f"'{self.spec.pointing_frame}' must be moved by the tilt joint "
+                f"'{self.spec.tilt_joint}' (on a link below it)",
+            )
+
     def _check_axes(self, full: pin.Model, posture: np.ndarray, where: str) -> None:
+        """Both joints revolute (any axis), pan near the vertical, tilt across it."""
         data = full.createData()
         pin.forwardKinematics(full, data, posture)
         axes = []
-        for joint in (self.spec.pan_joint, self.spec.tilt_joint):
+        for key in ("pan_joint", "tilt_joint"):
+            joint = getattr(self.spec, key)
             jid = full.getJointId(joint)
-            motion = full.joints[jid].shortname()
-            local = {"X": 0, "Y": 1, "Z": 2}.get(motion[-1])
-            if not motion.startswith("JointModelR") or local is None:
+            subspace = np.asarray(data.joints[jid].S).reshape(6, -1)  # (v; w) x nv
+            linear, angular = subspace[:3, :], subspace[3:, :]
+            if subspace.shape[1] != 1 or np.linalg.norm(linear) > 1e-12:
                 raise RobotDescriptionError(
-                    f"{where}: {joint}", f"a revolute joint is needed, got {motion}"
+                    f"{where}: {key}",
+                    f"'{joint}' must be revolute (one axis of rotation), got "
+                    f"{full.joints[jid].shortname()}",
                 )
-            axes.append(data.oMi[jid].rotation[:, local])
-        if np.linalg.norm(np.cross(*axes)) < 1e-6:
+            axis = data.oMi[jid].rotation @ angular[:, 0]
+            axes.append(axis / np.linalg.norm(axis))
+        pan, tilt = axes
+        if abs(pan[2]) < math.cos(MAX_PAN_TILT):
+            raise RobotDescriptionError(
+                f"{where}: pan_joint",
+                f"'{self.spec.pan_joint}' turns about {np.round(pan, 3).tolist()}, "
+                f"more than {math.degrees(MAX_PAN_TILT):g} degrees from the "
+                "vertical: a pan joint turns about the (near) vertical",
+            )
+        if np.linalg.norm(np.cross(pan, tilt)) < 1e-6:
             raise RobotDescriptionError(
                 f"{where}: tilt_joint",
                 f"'{self.spec.tilt_joint}' turns about the pan axis's direction",
@@ -197,8 +236,7 @@ class HeadRobot(Robot):
         pin.forwardKinematics(full, data, posture)
         centres, radii = [], []
         for joint in spec.wheels:
-            if not full.existJointName(joint):
-                raise RobotDescriptionError(f"{where}: wheels", f"no joint '{joint}'")
+            self._require_moving(full, joint, f"{where}: wheels")
             centres.append(data.oMi[full.getJointId(joint)].translation)
             child = self.urdf.joint_map[joint].child
             cylinders = [
@@ -215,6 +253,31 @@ class HeadRobot(Robot):
             radii.append(float(cylinders[0]))
         track = float(abs(centres[0][1] - centres[1][1]))
         return spec.wheel_radius or radii[0], spec.track or track
+
+
+def _ancestors(model: pin.Model, joint: int) -> list[int]:
+    """The joints above ``joint`` in the model's tree, nearest first."""
+    out = []
+    while joint > 0:
+        joint = model.parents[joint]
+        out.append(joint)
+    return out
+
+
+def _read_urdf(path: Path) -> yourdfpy.URDF:
+    """Yourdfpy's view of a URDF, read strictly (it forgives broken XML)."""
+    try:
+        root = ElementTree.parse(path).getroot()
+    except (ElementTree.ParseError, OSError, ValueError) as exc:
+        raise RobotDescriptionError(str(path), f"not a URDF (XML): {exc}") from None
+    if root.tag != "robot":
+        raise RobotDescriptionError(
+            str(path), f"not a URDF: its root element is <{root.tag}>, not <robot>"
+        )
+    try:
+        return yourdfpy.URDF.load(str(path), build_scene_graph=False, load_meshes=False)
+    except Exception as exc:  # yourdfpy raises many types on a bad URDF
+        raise RobotDescriptionError(str(path), f"cannot read the URDF: {exc}") from None
 
 
 def load_head_robot(name_or_path: str | Path) -> HeadRobot:

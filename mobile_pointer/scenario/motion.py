@@ -66,7 +66,7 @@ class RobotConfig:
 
     config: str = key(
         "paper",
-        Text("'paper', 'tiago', 'pr2' or a robot config TOML file"),
+        Text("'paper', 'tiago', 'pr2' or a robot config TOML file", empty=False),
         "the robot the scenario runs on",
     )
 

@@ -30,6 +30,16 @@ from .stiffness import RK45_STABILITY, rk45_estimate
 __all__ = ["RK45_STABILITY", "PointingSimulation", "rk45_estimate", "simulate"]
 
 
+#: The key of each target kind that places the target.
+_TARGET_KEY = {
+    "fixed": "position",
+    "velocity": "position",
+    "orbit": "orbit_centre",
+    "waypoints": "waypoints",
+    "csv": "csv",
+}
+
+
 def integration_path(method: Method) -> IntegrationPath:
     """The path that integrates ``simulation.method``."""
     if method == "RK45-fast":
@@ -104,9 +114,13 @@ class PointingSimulation:
         return schedule
 
     def _singular(self, exc: PointingSingularityError, when: str) -> ScenarioError:
+        """The error naming the key that put the target there (its kind's)."""
+        target = self.scenario.target
+        name = _TARGET_KEY[target.kind]
+        value = getattr(target, name)
         return ScenarioError(
-            "target.position",
-            list(self.scenario.target.position),
+            f"target.{name}",
+            list(value) if isinstance(value, tuple) else value,
             exc.valid,
             f"{when}: {exc.detail}",
         )

@@ -8,6 +8,7 @@ import re
 import numpy as np
 import pinocchio as pin
 import pytest
+from support.heads import mast_urdf
 
 import mobile_pointer as mp
 from mobile_pointer.robot.head import HeadRobot, _base_model, load_head_robot
@@ -87,12 +88,16 @@ def test_a_joint_that_does_not_exist_is_named(tmp_path):
 
 
 def test_a_tilt_axis_parallel_to_the_pan_axis_is_named(tmp_path):
-    # TIAGo's arm_1_joint turns about the vertical, like its head pan joint.
-    path = _edited(tmp_path, tilt_joint="arm_1_joint")
+    """Both about the vertical: the tilt could never raise the camera."""
+    config = mast_urdf(tmp_path, (0.0, 0.0, 1.0), (0.0, 0.0, 1.0))
     with pytest.raises(mp.RobotDescriptionError, match="tilt_joint.*pan axis"):
-        HeadRobot(load_spec(path))
-    path = _edited(tmp_path, tilt_joint="torso_lift_joint")
-    with pytest.raises(mp.RobotDescriptionError, match="revolute joint is needed"):
+        HeadRobot(load_spec(config))
+
+
+def test_a_prismatic_joint_is_no_tilt_joint(tmp_path):
+    # TIAGo's torso lifts: it is below the head, and no rotation.
+    path = _edited(tmp_path, pan_joint="torso_lift_joint", tilt_joint="head_2_joint")
+    with pytest.raises(mp.RobotDescriptionError, match="must be revolute"):
         HeadRobot(load_spec(path))
 
 

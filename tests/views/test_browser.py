@@ -14,6 +14,7 @@ import signal
 import socket
 import subprocess
 import sys
+import tempfile
 import threading
 import time
 import urllib.error
@@ -326,10 +327,14 @@ def _port_is_free(port: int) -> bool:
 def test_live_view_serves_on_loopback_only_and_leaves_nothing(tmp_path, browser):
     import psutil
 
+    private = Path(tempfile.gettempdir()).glob("mobile-pointer-view-*")
+    before = set(private)
     port = _free_port()
     view = _View(tmp_path, port)
     try:
         assert view.url == f"http://127.0.0.1:{port}/static/"
+        made = set(Path(tempfile.gettempdir()).glob("mobile-pointer-view-*")) - before
+        assert len(made) == 1 and (next(iter(made)).stat().st_mode & 0o077) == 0
         tree = [
             psutil.Process(view.process.pid),
             *psutil.Process(view.process.pid).children(recursive=True),
@@ -340,8 +345,8 @@ def test_live_view_serves_on_loopback_only_and_leaves_nothing(tmp_path, browser)
             for c in p.net_connections("inet")
             if c.status == psutil.CONN_LISTEN
         ]
-        assert len(listening) >= 2  # web and ZMQ
-        assert all(address.ip == "127.0.0.1" for address in listening), listening
+        # the web page only: the scene's ZMQ commands use a socket file
+        assert [(a.ip, a.port) for a in listening] == [("127.0.0.1", port)]
         with browser.open_page(view.url) as live:
             live.wait_for([f"{MC}/robot/arm/barrel/<object>", f"{MC}/target/<object>"])
             assert live.errors == []
@@ -360,6 +365,7 @@ def test_live_view_serves_on_loopback_only_and_leaves_nothing(tmp_path, browser)
 
     _wait_until(gone, 10.0, "server processes still running")
     assert _port_is_free(port)
+    assert not any(folder.exists() for folder in made)  # its socket folder too
 
 
 def test_live_view_moves_to_the_next_port_when_taken(tmp_path):

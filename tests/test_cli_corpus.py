@@ -1,0 +1,140 @@
+"""The hostile corpus of issue 21 at the command line: each an exit 2 naming
+the key or option at fault, before any run, nothing written.
+"""
+
+from __future__ import annotations
+
+import shutil
+
+import pytest
+
+import mobile_pointer.simulation
+from mobile_pointer.cli import main
+from mobile_pointer.robot.spec import CONFIGS
+
+HUGE = "1" + "0" * 400  # an integer beyond the float range
+
+
+@pytest.fixture
+def no_run(monkeypatch):
+    """Make any simulation fail the test: the checks must come first."""
+
+    def refuse(*args, **kwargs):
+        raise AssertionError("the simulation started")
+
+    monkeypatch.setattr(mobile_pointer.simulation, "PointingSimulation", refuse)
+
+
+def _error(capsys, *argv):
+    code = main(list(argv))
+    err = capsys.readouterr().err
+    assert code == 2, err
+    assert err.startswith("mobile-pointer: error: ")
+    assert "Traceback" not in err
+    assert len(err) < 1500  # nothing of a huge input is echoed
+    return err
+
+
+def _simulate_error(capsys, tmp_path, text):
+    config = tmp_path / "s.toml"
+    config.write_text(text)
+    out = tmp_path / "o"
+    err = _error(capsys, "simulate", "--config", str(config), "--out", str(out))
+    assert not out.exists()
+    return err
+
+
+def test_out_at_the_root_exits_2(capsys, no_run):
+    err = _error(capsys, "simulate", "--out", "/")
+    assert "--out / is invalid" in err
+
+
+@pytest.mark.parametrize("key", ["seed", "encoder_counts"])
+def test_sensor_integers_beyond_any_range_exit_2(tmp_path, capsys, no_run, key):
+    err = _simulate_error(capsys, tmp_path, f"[sensors]\n{key} = {HUGE}\n")
+    assert f"sensors.{key} = " in err and "expected" in err
+
+
+def _target_csv(tmp_path, rows: list[str]) -> str:
+    (tmp_path / "track.csv").write_text("t,x,y,z\n" + "\n".join(rows) + "\n")
+    return "[target]\nkind = 'csv'\ncsv = 'track.csv'\n"
+
+
+def test_a_quoted_cell_of_200_kb_exits_2(tmp_path, capsys, no_run):
+    text = _target_csv(tmp_path, ["0,1,2,3", '1,"' + "9" * 200_000 + '",2,3'])
+    err = _simulate_error(capsys, tmp_path, text)
+    assert "target.csv = " in err and "track.csv" in err
+
+
+def test_a_target_row_at_1e308_exits_2(tmp_path, capsys, no_run):
+    text = _target_csv(tmp_path, ["0,1,2,3", "1,1e308,2,3", "2,1,2,3"])
+    err = _simulate_error(capsys, tmp_path, text)
+    assert "target.csv = " in err and "row 3, column 'x'" in err
+    assert "within +-1e+06" in err
+
+
+def test_a_csv_target_through_the_pivot_names_the_csv_key(tmp_path, capsys):
+    # the paper's pivot is 0.3 m above the platform centre, which starts at 0
+    text = _target_csv(tmp_path, ["0,0,0,0.3", "1,0,0,0.3", "2,0,0,0.3"])
+    err = _simulate_error(capsys, tmp_path, text)
+    assert "target.csv" in err and "target.position" not in err
+
+
+def _route_csv(tmp_path, rows: list[str]) -> str:
+    (tmp_path / "route.csv").write_text("t,x,y,heading\n" + "\n".join(rows) + "\n")
+    return "[platform]\nkind = 'csv'\ncsv = 'route.csv'\n"
+
+
+@pytest.mark.parametrize(
+    ("rows", "detail"),
+    [
+        (["0,0,0,0", "1,1e301,0,0", "2,2e301,0,0"], "within +-1e+06"),
+        (["0,0,0,0", "1e-300,0,0,0", "2e-300,0,0,0"], "increasing by at least"),
+    ],
+)
+def test_route_values_scipy_cannot_smooth_exit_2(
+    tmp_path, capsys, no_run, rows, detail
+):
+    err = _simulate_error(capsys, tmp_path, _route_csv(tmp_path, rows))
+    assert "platform.csv = " in err and detail in err
+
+
+@pytest.mark.parametrize("content", [b"root:x:0:0:root:/root:/bin/bash\n", bytes(256)])
+def test_a_robot_whose_urdf_is_not_xml_exits_2(tmp_path, capsys, no_run, content):
+    (tmp_path / "bad.urdf").write_bytes(content)
+    text = (CONFIGS / "tiago.toml").read_text()
+    lines = [
+        'urdf = "bad.urdf"' if line.startswith("urdf = ") else line
+        for line in text.splitlines()
+    ]
+    (tmp_path / "robot.toml").write_text("\n".join(lines) + "\n")
+    err = _error(
+        capsys,
+        "simulate",
+        "--robot",
+        str(tmp_path / "robot.toml"),
+        "--out",
+        str(tmp_path / "o"),
+    )
+    assert "not a URDF" in err and "bad.urdf" in err
+
+
+def test_urdf_without_the_suffix_is_read_as_a_urdf(tmp_path, capsys):
+    from mobile_pointer.robot.model import default_urdf_path
+
+    urdf = tmp_path / "arm.xml"
+    shutil.copy(default_urdf_path(), urdf)
+    config = tmp_path / "short.toml"
+    config.write_text("[simulation]\nduration = 1.0\ngains = 'optimal'\n")
+    out = tmp_path / "o"
+    argv = ["simulate", "--urdf", str(urdf), "--config", str(config)]
+    code = main([*argv, "--out", str(out)])
+    assert code == 0, capsys.readouterr().err
+    assert (out / "summary.json").is_file()
+
+
+@pytest.mark.parametrize("name", ["tiagoo", ""])
+def test_a_bad_robot_config_names_the_key(tmp_path, capsys, no_run, name):
+    err = _simulate_error(capsys, tmp_path, f"[robot]\nconfig = '{name}'\n")
+    assert "robot.config = " in err
+    assert str(tmp_path) + "'" not in err  # not the scenario's folder
