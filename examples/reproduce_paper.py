@@ -1,7 +1,7 @@
 """Reproduce the paper's Table 3 and Figs. 4-6 from Python.
 
 Run: ``python examples/reproduce_paper.py [output_dir]`` (default
-``results/paper``). Prints the gains (computed, never typed in), runs the
+``results-paper/``). Prints the gains (computed, never typed in), runs the
 paper's scenario with the optimal and Riccati gains, and writes the figures.
 """
 
@@ -17,7 +17,7 @@ from mobile_pointer.views import save_figures
 
 
 def main() -> None:
-    out = Path(sys.argv[1] if len(sys.argv) > 1 else "results/paper")
+    out = Path(sys.argv[1] if len(sys.argv) > 1 else "results-paper")
     scenario = load_scenario()  # the paper's scenario
     report = gain_report(scenario)
     print("Table 3, computed:")

@@ -131,7 +131,7 @@ def build_parser(handlers: dict[str, Handler]) -> argparse.ArgumentParser:
     sweep.add_argument(
         "--workers", type=integer(1, 1024), default=None, help="local workers"
     )
-    sweep.add_argument("--out", default="sweep_results", help="output directory")
+    sweep.add_argument("--out", default="results-sweep", help="output directory")
     sweep.add_argument("--json", action="store_true", help="print the summary JSON")
     sweep.set_defaults(handler=handlers["sweep"])
     return parser

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 import re
-import sys
+import tomllib
 from pathlib import Path
 
 import numpy as np
@@ -18,11 +18,6 @@ import yourdfpy
 
 import mobile_pointer as mp
 from mobile_pointer.robot.spec import load_spec
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover
-    import tomli as tomllib
 
 ROOT = Path(__file__).resolve().parents[1]
 README = (ROOT / "README.md").read_text()
@@ -183,9 +178,10 @@ def test_drone_example_as_the_readme_tells_it():
     tilt_max = urdf.joint_map[spec.tilt_joint].limit.upper
     tilt_bound = c["t"][np.abs(c["tilt_des"] - tilt_max) < 1e-9]
     pan_bound = c["t"][np.abs(c["pan_des"] - pan_max) < 1e-9]
-    step = 1.0 / scenario.simulation.output_rate
+    step = scenario.simulation.duration / c["t"].size  # time per sample
     either = np.abs(c["tilt_des"] - tilt_max) < 1e-9
     either |= np.abs(c["pan_des"] - pan_max) < 1e-9
+    after = c["t"] >= run.horizon
     text = " ".join(README[README.index("**The drone**") :].split())
     quoted = {
         "tilt limit binds from t = ": tilt_bound.min(),
@@ -194,6 +190,8 @@ def test_drone_example_as_the_readme_tells_it():
         "`unreachable_time` = ": either.sum() * step,
         "overshoots the limit to ": c["pan"].max(),
         "the tilt likewise reaches ": c["tilt"].max(),
+        "from t_f on it reaches ": c["line_of_sight_error"][after].max(),
+        "rad (RMS ": np.sqrt(np.mean(c["line_of_sight_error"][after] ** 2)),
     }
     for phrase, value in quoted.items():
         number = re.search(re.escape(phrase) + f"({NUMBER})", text)

@@ -1,4 +1,4 @@
-"""Control laws beside the paper's, and the tilt clamp for unreachable targets.
+"""Control laws beside the paper's, and the joint clamp for unreachable targets.
 
 - ``"computed_torque"``: the paper's Eqs. 18, 20
   (:class:`~mobile_pointer.control.controller.ComputedTorqueController`).

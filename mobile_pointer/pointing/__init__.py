@@ -8,6 +8,7 @@ from .ik import (
     PointingReference,
     wrap_angle,
 )
+from .line_of_sight import line_of_sight_error
 
 __all__ = [
     "MIN_HORIZONTAL_DISTANCE",
@@ -15,5 +16,6 @@ __all__ = [
     "Pointing",
     "PointingIK",
     "PointingReference",
+    "line_of_sight_error",
     "wrap_angle",
 ]

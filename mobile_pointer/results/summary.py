@@ -48,6 +48,9 @@ class RunSummary:
             none, None if that is the last sample).
         tolerance_met: |e| <= e_max at every sample from t_f on, both joints.
         unreachable_time: How long the target was out of the joint ranges [s].
+        max_line_of_sight_error_after_tf: Largest angle between the pointing
+            axis and the line to the target from t_f on [rad] (None: no sample).
+        rms_line_of_sight_error_after_tf: Its RMS from t_f on [rad].
         platform: What the path demands of the base.
         warnings: What a user should know (missed tolerance, limits).
         rhs_evaluations: Right-hand-side evaluations.
@@ -74,6 +77,8 @@ class RunSummary:
     settling_time: Joints[float | None]
     tolerance_met: bool
     unreachable_time: float
+    max_line_of_sight_error_after_tf: float | None
+    rms_line_of_sight_error_after_tf: float | None
     platform: PlatformDemands
     warnings: tuple[str, ...]
     rhs_evaluations: int
@@ -85,8 +90,19 @@ class RunSummary:
 
 
 def warnings(run: Run) -> tuple[str, ...]:
-    """What a user should know: missed tolerance, limits exceeded."""
+    """What a user should know: missed tolerance, limits, a target out of reach."""
     out = []
+    if run.unreachable_time > 0.0:
+        c = run.columns
+        missed = float(
+            np.max(c["line_of_sight_error"][c["t"] >= run.horizon], initial=0)
+        )
+        out.append(
+            f"{run.name} gains: the target was out of the joints' reach for "
+            f"{run.unreachable_time:.3g} s of {c['t'][-1]:g} s (the arm waited at "
+            f"a limit); the line of sight missed it by up to {missed:.3g} rad "
+            "after t_f (line_of_sight_error)"
+        )
     for joint in ARM_JOINTS:
         error, e_max = abs(getattr(run.error_at_tf, joint)), getattr(run.e_max, joint)
         if error > e_max:
@@ -126,7 +142,9 @@ def summarize(run: Run) -> RunSummary:
         return np.abs(c[f"{joint}_error"][after])
 
     def settling(joint: str) -> float | None:
-        outside = np.flatnonzero(np.abs(c[f"{joint}_error"]) > getattr(run.e_max, joint))
+        outside = np.flatnonzero(
+            np.abs(c[f"{joint}_error"]) > getattr(run.e_max, joint)
+        )
         if outside.size == 0:
             return 0.0
         if outside[-1] == c["t"].size - 1:
@@ -140,13 +158,16 @@ def summarize(run: Run) -> RunSummary:
         return float(np.mean(np.abs(c[f"tau_{joint}"]) > effort))
 
     error_at_tf = Joints(abs(run.error_at_tf.pan), abs(run.error_at_tf.tilt))
+    sight = c["line_of_sight_error"]
     return RunSummary(
         gains=gains,
         time_varying_gains=run.schedule.time_varying,
         tf=run.horizon,
         error_at_tf=error_at_tf,
         e_max=run.e_max,
-        tolerance_met_at_tf=all(e <= m for e, m in zip(error_at_tf, run.e_max, strict=True)),
+        tolerance_met_at_tf=all(
+            e <= m for e, m in zip(error_at_tf, run.e_max, strict=True)
+        ),
         max_abs_error_after_tf=_per_joint(
             lambda j: float(np.max(late_errors(j))) if after.any() else None
         ),
@@ -171,6 +192,10 @@ def summarize(run: Run) -> RunSummary:
             bool(np.all(late_errors(j) <= getattr(run.e_max, j))) for j in ARM_JOINTS
         ),
         unreachable_time=run.unreachable_time,
+        max_line_of_sight_error_after_tf=(
+            float(np.max(sight[after])) if after.any() else None
+        ),
+        rms_line_of_sight_error_after_tf=_rms(sight[after]) if after.any() else None,
         platform=run.platform,
         warnings=warnings(run),
         rhs_evaluations=run.rhs_evaluations,

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from abc import ABC, abstractmethod
 from collections.abc import Sequence
+from functools import cached_property
 from pathlib import Path
 from typing import ClassVar
 
@@ -20,6 +21,7 @@ import yourdfpy
 
 from ..errors import RobotDescriptionError
 from ..values import Joints
+from .chain import PointingChain, Rays
 from .parameters import JointLimits
 
 __all__ = ["Robot"]
@@ -102,3 +104,19 @@ class Robot(ABC):
         frame_id = self.model.getFrameId(frame)
         pin.framesForwardKinematics(self.model, self.data, self.to_pinocchio(q))
         return self.data.oMf[frame_id].homogeneous.copy()
+
+    @cached_property
+    def _pointing_chain(self) -> PointingChain:
+        return PointingChain(self.model, self.pointing_frame, self.pointing_axis)
+
+    def pointing_rays(self, configurations: np.ndarray) -> Rays:
+        """Where the pointing frame is and points, for many configurations.
+
+        Args:
+            configurations: ``(x, y, heading, pan, tilt)`` per row, shape (n, 5).
+
+        Returns:
+            Origins [m] and unit pointing axes in the world, each (n, 3); the
+            same as :meth:`frame_in_world` row by row, at once.
+        """
+        return self._pointing_chain.rays(configurations)

@@ -59,7 +59,8 @@ class Run:
         torque_limited: Whether the applied torques saturated at the limits'
             efforts (``actuators.limits = "urdf"``).
         unreachable_time: Time the target was out of the joint ranges (the
-            desired angles clamped to them) [s], from the output samples.
+            desired angles clamped to them) [s]: the duration times the share
+            of output samples out of reach.
         robot_name: The robot's name (for the views' labels).
     """
 

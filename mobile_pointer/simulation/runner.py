@@ -18,7 +18,8 @@ import numpy as np
 
 from ..control import GAIN_SETS, GainSchedule, GainSet
 from ..errors import InvalidInputError, PointingSingularityError, ScenarioError
-from ..robot import Robot
+from ..pointing import line_of_sight_error
+from ..robot import CONFIGURATION_NAMES, Robot
 from ..scenario import MAX_RHS_EVALUATIONS, Method, Scenario, design_gains
 from ..values import ARM_JOINTS, Joints
 from .parts import IntegrationPath, loop_parts
@@ -59,8 +60,8 @@ class PointingSimulation:
     Raises:
         ScenarioError: If the initial tilt is outside the joint limits, or
             the target lies on the pan axis at t = 0. A target out of the
-            tilt range is no error: the desired tilt is clamped to it and
-            the run reports the time out of reach.
+            pan or tilt range is no error: the desired angles are clamped to
+            it and the run reports the time out of reach.
     """
 
     def __init__(self, robot: Robot, scenario: Scenario) -> None:
@@ -162,6 +163,11 @@ class PointingSimulation:
         # The desired pan on the actual pan's turn (the IK gives (-pi, pi]).
         turns = np.round((columns["pan"] - columns["pan_des"]) / (2.0 * math.pi))
         columns["pan_des"] = columns["pan_des"] + 2.0 * math.pi * turns
+        columns["line_of_sight_error"] = line_of_sight_error(
+            self.robot,
+            np.column_stack([columns[k] for k in CONFIGURATION_NAMES]),
+            np.column_stack([columns[f"target_{axis}"] for axis in "xyz"]),
+        )
         platform, target = self.parts.platform, self.parts.target
 
         def configuration(t: float) -> np.ndarray:
@@ -182,7 +188,9 @@ class PointingSimulation:
             target=lambda t: np.array(target.at(t)[:3]),
             limits=self.robot.arm_limits,
             torque_limited=self.parts.torque_limits is not None,
-            unreachable_time=sampled.unreachable_samples / sc.simulation.output_rate,
+            unreachable_time=sc.simulation.duration
+            * sampled.unreachable_samples
+            / columns["t"].size,
             integration_tolerance=Joints(
                 *(
                     sc.simulation.atol

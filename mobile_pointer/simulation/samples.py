@@ -104,7 +104,9 @@ COLUMN: LoopSample[int] = LoopSample._make(range(len(LoopSample._fields)))
 
 #: Trajectory CSV columns, in order (SI units, radians). ``pan_des`` is the
 #: desired pan on the same turn as the actual pan (within pi of it), so the
-#: two can be plotted together; the error ``pan_error`` is wrapped.
+#: two can be plotted together; the error ``pan_error`` is wrapped. The last,
+#: ``line_of_sight_error``, is computed from the others after the run: the
+#: angle by which the pointing axis misses the target.
 CSV_COLUMNS: tuple[str, ...] = (
     "t",
     *(
@@ -112,6 +114,7 @@ CSV_COLUMNS: tuple[str, ...] = (
         for name in LoopSample._fields
         if name not in ("acceleration", "yaw_acceleration", "reached")
     ),
+    "line_of_sight_error",
 )
 
 

@@ -47,6 +47,8 @@ METRIC_COLUMNS: tuple[tuple[str, pa.DataType], ...] = (
     ("max_error_after_tf", pa.float64()),
     ("worst_error_ratio", pa.float64()),
     ("unreachable_time", pa.float64()),
+    ("max_line_of_sight_error_after_tf", pa.float64()),
+    ("rms_line_of_sight_error_after_tf", pa.float64()),
     ("tolerance_met_at_tf", pa.bool_()),
     ("tolerance_met", pa.bool_()),
     ("rhs_evaluations", pa.int64()),
@@ -80,6 +82,8 @@ def case_row(summary: RunSummary) -> dict[str, Any]:
             late.pan / summary.e_max.pan, late.tilt / summary.e_max.tilt
         )
     row["unreachable_time"] = summary.unreachable_time
+    row["max_line_of_sight_error_after_tf"] = summary.max_line_of_sight_error_after_tf
+    row["rms_line_of_sight_error_after_tf"] = summary.rms_line_of_sight_error_after_tf
     row["tolerance_met_at_tf"] = summary.tolerance_met_at_tf
     row["tolerance_met"] = summary.tolerance_met
     row["rhs_evaluations"] = summary.rhs_evaluations

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-import sys
+import tomllib
 from pathlib import Path
 
 import numpy as np
@@ -11,11 +11,6 @@ import pytest
 
 import mobile_pointer as mp
 from mobile_pointer.errors import ScenarioError
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover
-    import tomli as tomllib
 
 ROOT = Path(__file__).resolve().parents[2]
 SECTIONS = ("actuators", "controller", "sensors", "model_error", "disturbance")
@@ -93,7 +88,8 @@ def test_unreachable_target_is_clamped_and_timed(robot):
     elevation = np.arctan2(target[2] - h, rho)
     outside = elevation < lower
     assert outside.sum() > 10
-    expected = outside.sum() / scenario.simulation.output_rate
+    # The share of the output samples out of reach, times the run's length.
+    expected = scenario.simulation.duration * outside.sum() / c["t"].size
     assert mp.summarize(run).to_json()["unreachable_time"] == pytest.approx(
         expected, abs=1e-12
     )

@@ -101,7 +101,7 @@ def test_tiago_out_of_reach_is_clamped_and_reported(target, what):
     )
     run = mp.simulate(robot, scenario)
     summary = mp.summarize(run).to_json()
-    assert summary["unreachable_time"] == pytest.approx(2.0 + 0.01, abs=0.011), what
+    assert summary["unreachable_time"] == pytest.approx(2.0, abs=1e-12), what
     limits = robot.arm_limits
     held = (
         ("pan", limits.pan.upper if what == "behind" else None),
