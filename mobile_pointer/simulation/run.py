@@ -62,6 +62,8 @@ class Run:
             desired angles clamped to them) [s]: the duration times the share
             of output samples out of reach.
         robot_name: The robot's name (for the views' labels).
+        controller_rate: The controller's tick rate [Hz] (0: continuous);
+            a ticking controller's torque is held between ticks.
     """
 
     name: GainSet
@@ -80,3 +82,4 @@ class Run:
     integration_tolerance: Joints[float]
     platform: PlatformDemands
     robot_name: str = "paper"
+    controller_rate: float = 0.0

@@ -200,6 +200,7 @@ class PointingSimulation:
             ),
             platform=sampled.platform,
             robot_name=self.robot.name,
+            controller_rate=sc.controller.rate,
         )
 
 

@@ -12,8 +12,10 @@ import numpy as np
 
 from ..simulation import Run
 
-__all__ = ["draw_path", "target_moves", "target_panel"]
+__all__ = ["SMALL", "draw_path", "target_moves", "target_panel"]
 
+#: A platform path smaller than this share of the axes gets a magnified inset.
+SMALL = 0.08
 _AXES = (("x", "tab:blue", "-"), ("y", "tab:orange", "--"), ("z", "tab:green", ":"))
 
 
@@ -84,6 +86,7 @@ def draw_path(run: Run, target: tuple[float, ...]) -> Any:
             arrowprops={"arrowstyle": "->", "color": "tab:orange", "lw": 2},
             annotation_clip=False,
         )
+    _magnify(fig, ax, c)
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
     ax.set_title("Platform path (cf. Fig. 4)" + (" and target path" if moving else ""))
@@ -92,6 +95,32 @@ def draw_path(run: Run, target: tuple[float, ...]) -> Any:
     ax.legend(fontsize=8, loc="best")
     fig.tight_layout()
     return fig
+
+
+def _magnify(fig: Any, ax: Any, c: dict[str, np.ndarray]) -> None:
+    """An inset with the platform's path when it is small in the main axes.
+
+    A far target (the drone, 100 m away) sets the axes' scale; a path under
+    ``SMALL`` of it would be a dot, so it is drawn again, magnified.
+    """
+    fig.canvas.draw()  # the axes' final limits (equal aspect applied)
+    (x_low, x_high), (y_low, y_high) = ax.get_xlim(), ax.get_ylim()
+    extent = max(np.ptp(c["x"]), np.ptp(c["y"]))
+    if extent >= SMALL * max(x_high - x_low, y_high - y_low):
+        return
+    inset = ax.inset_axes((0.58, 0.04, 0.4, 0.4))
+    inset.set_label("platform path, magnified")
+    inset.plot(c["x"], c["y"], color="0.2", lw=1.8)
+    inset.plot(c["x"][0], c["y"][0], "o", color="tab:green")
+    inset.plot(c["x"][-1], c["y"][-1], "s", color="tab:red")
+    pad = 0.15 * max(extent, 0.1)
+    inset.set_xlim(c["x"].min() - pad, c["x"].max() + pad)
+    inset.set_ylim(c["y"].min() - pad, c["y"].max() + pad)
+    inset.set_aspect("equal", adjustable="datalim")
+    inset.set_title("platform path, magnified: x, y [m]", fontsize=7)
+    inset.tick_params(labelsize=6)
+    inset.grid(alpha=0.3)
+    ax.indicate_inset_zoom(inset, edgecolor="0.4")
 
 
 def target_panel(ax: Any, run: Run) -> None:

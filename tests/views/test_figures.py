@@ -18,7 +18,7 @@ from mobile_pointer.views import FIGURES, draw_figures
 from mobile_pointer.views.plots import EARLY
 
 E_MAX = {"pan": 0.005, "tilt": 0.008}  # tilt off its default: bands per joint
-UNIT = r"\[(m|s|rad|N m)\]"
+UNIT = r"\[(m|s|rad|rad/s|N m)\]"
 LABELS = {"optimal": "optimal (critically damped)", "riccati": "Riccati, infinite t_f"}
 
 

@@ -56,7 +56,7 @@ def test_path_draws_the_targets_path_with_its_start_and_end(moving):
 def test_states_carry_the_targets_position(moving):
     figures, csv = moving
     axes = {ax.get_label(): ax for ax in figures["states.png"].axes}
-    assert set(axes) == {"pan", "tilt", "target"}
+    assert set(axes) == {"pan", "tilt", "pan rate", "tilt rate", "target"}
     assert axes["target"].get_ylabel() == "target position [m]"
     assert axes["target"].get_xlabel() == "t [s]"
     for k, axis in enumerate("xyz"):
@@ -66,10 +66,10 @@ def test_states_carry_the_targets_position(moving):
         np.testing.assert_allclose(value, START[k] + VELOCITY[k] * t, atol=1e-9)
 
 
-def test_a_fixed_target_keeps_the_papers_two_panels_and_no_target_path(robot):
+def test_a_fixed_target_has_no_target_panel_and_no_target_path(robot):
     run = PointingSimulation(robot, resolve_scenario({})).run("optimal")
     figures = draw_figures({"optimal": run}, (100.0, 100.0, 10.0))
     labels = {ax.get_label() for ax in figures["states.png"].axes}
-    assert labels == {"pan", "tilt"}
+    assert labels == {"pan", "tilt", "pan rate", "tilt rate"}
     (ax,) = figures["path.png"].axes
     assert not [line for line in ax.get_lines() if "target path" in line.get_label()]

@@ -1,0 +1,156 @@
+"""What the run figures share: a style per gain set, labels, the layout.
+
+Every figure is a ``matplotlib.figure.Figure`` in constrained layout with one
+legend for the whole figure, below the axes (never over a curve or a limit
+line). A run whose controller ticks (``Run.controller_rate`` > 0) holds its
+torque between ticks, so its torques are drawn as steps.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from typing import Any
+
+import numpy as np
+
+from ..simulation import Run
+
+__all__ = [
+    "JOINT_LABELS",
+    "Series",
+    "curves",
+    "figure",
+    "finish",
+    "limit_lines",
+    "tf_line",
+]
+
+_STYLE = {
+    "optimal": ("tab:blue", "-"),
+    "riccati": ("tab:red", "--"),
+    "riccati_finite": ("tab:green", ":"),
+}
+_LABEL = {
+    "optimal": "optimal (critically damped)",
+    "riccati": "Riccati, infinite t_f",
+    "riccati_finite": "Riccati, finite t_f",
+}
+#: The paper's names of the arm joints (its θ2 and θ3).
+JOINT_LABELS = {"pan": "pan θ2", "tilt": "tilt θ3"}
+Series = Callable[[Run, str], np.ndarray]
+
+
+def style(name: str) -> tuple[str, str]:
+    """Colour and line style of a gain set."""
+    return _STYLE[name]
+
+
+def label(name: str) -> str:
+    """Legend text of a gain set."""
+    return _LABEL[name]
+
+
+def figure(size: tuple[float, float]) -> Any:
+    """An empty figure in constrained layout (room kept for the legend)."""
+    from matplotlib.figure import Figure
+
+    return Figure(figsize=size, layout="constrained")
+
+
+def curves(
+    ax: Any,
+    runs: Mapping[str, Run],
+    joint: str,
+    series: Series,
+    until: float | None = None,
+    steps: bool = False,
+) -> None:
+    """One curve per run (samples with t <= ``until`` if given).
+
+    ``steps``: a zero-order-held signal of a ticking controller is drawn as
+    steps (each sample held until the next), a continuous one as lines.
+    """
+    for name, run in runs.items():
+        t = run.columns["t"]
+        kept = slice(None) if until is None else t <= until
+        color, line_style = _STYLE[name]
+        ax.plot(
+            t[kept],
+            series(run, joint)[kept],
+            color=color,
+            ls=line_style,
+            lw=1.5,
+            label=_LABEL[name],
+            drawstyle="steps-post" if steps and run.controller_rate > 0 else "default",
+        )
+
+
+def tf_line(ax: Any, horizon: float) -> None:
+    """The vertical line at t_f."""
+    ax.axvline(horizon, color="0.4", lw=0.8, ls="-.", label=f"t_f = {horizon:g} s")
+
+
+def limit_lines(ax: Any, low: float, high: float, what: str, unit: str) -> None:
+    """A joint limit pair: lines in view, a note at the edge when off scale.
+
+    Limits within one data span of the curves are drawn (the axes grow to
+    hold them); farther ones would flatten the curves, so they are named
+    above the axes instead. Infinite limits (a continuous joint) are
+    neither.
+
+    Args:
+        ax: Axes whose curves are drawn already.
+        low: Lower limit (may be -inf).
+        high: Upper limit (may be inf).
+        what: The limit's name, e.g. ``"URDF position limit"``.
+        unit: Its unit, e.g. ``"rad"``.
+    """
+    y_low, y_high = ax.dataLim.intervaly
+    span = max(y_high - y_low, 1e-6)
+    off_scale: list[str] = []
+    for value, edge in ((high, "top"), (low, "bottom")):
+        if not np.isfinite(value):
+            continue
+        if y_low - span <= value <= y_high + span:
+            ax.axhline(value, color="k", lw=1, ls=(0, (5, 3)), label=f"{what}s")
+            ax.annotate(
+                f"{value:.4g} {unit}",
+                xy=(0.995, value),
+                xycoords=("axes fraction", "data"),
+                ha="right",
+                va="bottom" if edge == "top" else "top",
+                fontsize=7,
+                color="0.25",
+            )
+        else:
+            off_scale.append(f"{value:.4g}")
+    if off_scale:  # named above the axes, clear of the curves
+        ax.set_title(
+            f"{what}s {', '.join(off_scale)} {unit}: off scale",
+            loc="right",
+            fontsize=7,
+            color="0.25",
+        )
+
+
+def finish(fig: Any, axes: list[Any], title: str) -> Any:
+    """The title, t axis labels on the bottom row, one legend below it all.
+
+    The legend gathers every labelled artist of every axes once (by label),
+    outside the axes.
+    """
+    fig.suptitle(title)
+    handles: dict[str, Any] = {}
+    for ax in axes:
+        for handle, text in zip(*ax.get_legend_handles_labels(), strict=True):
+            handles.setdefault(text, handle)
+    if handles:
+        fig.legend(
+            list(handles.values()),
+            list(handles),
+            loc="outside lower center",
+            ncols=min(3, len(handles)),
+            fontsize=8,
+            frameon=False,
+        )
+    return fig
