@@ -10,10 +10,9 @@ from __future__ import annotations
 
 import os
 import stat
+import tomllib
 from pathlib import Path
 from typing import Any
-
-import tomllib
 
 from .errors import InvalidInputError
 

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import re
-import sys
+import tomllib
 from pathlib import Path
 
 import numpy as np
@@ -13,11 +13,6 @@ import mobile_pointer as mp
 from mobile_pointer.errors import InvalidInputError
 from mobile_pointer.motion import RecordedDrive
 from mobile_pointer.scenario.motion import PLATFORM_KINDS, TARGET_KINDS
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover
-    import tomli as tomllib
 
 ROOT = Path(__file__).resolve().parents[1]
 RAW = (ROOT / "docs" / "motion.md").read_text()
