@@ -77,16 +77,10 @@ def _robot(args: argparse.Namespace, scenario: Any) -> Any:
 
 
 def _cmd_simulate(args: argparse.Namespace) -> int:
-    from .results import (
-        check_output_folder,
-        simulate_text,
-        summarize,
-        summary_document,
-        write_results,
-    )
+    from .api import save
+    from .results import check_output_folder, simulate_text, summarize
     from .scenario import require_output_limits
     from .simulation import PointingSimulation
-    from .views import save_figures
 
     out = Path(args.out)
     check_output_folder(out)
@@ -99,43 +93,14 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
     for name in scenario.gain_sets():
         LOG.info("simulating with the %s gains ...", name)
         runs[name] = simulation.run(name)
-    summaries = {name: summarize(run) for name, run in runs.items()}
-    document = summary_document(scenario.as_dict(), summaries)
-    for summary in summaries.values():
-        for warning in summary.warnings:
-            LOG.warning("warning: %s", warning)
-    target = scenario.target.position
-    shown = runs.get(scenario.animation.gains)
-    if shown is None:
-        shown = next(iter(runs.values()))
-        LOG.warning(
-            "animation.gains = %r was not simulated; the animation shows the %s gains",
-            scenario.animation.gains,
-            shown.name,
-        )
-
-    def write_animation(folder: Path) -> None:
-        from .views import write_recording
-
-        write_recording(
-            folder / "animation.html",
-            robot,
-            target,
-            shown,
-            scenario.animation.frame_rate,
-        )
-
-    views = {
-        "figures": lambda d: save_figures(runs, target, d),
-        "animation.html": write_animation,
-    }
-    written, failed = write_results(out, document, runs, views)
-    for path in written:
+    document = save(runs, out)
+    for path in document.pop("written"):
         print(f"wrote {path}", file=sys.stderr)
-    for view, error in failed.items():
+    for view, error in document.get("view_errors", {}).items():
         LOG.warning(
             "warning: could not make %s (%s); the numbers are written", view, error
         )
+    summaries = {name: summarize(run) for name, run in runs.items()}
     _emit(document, args.json, lambda: simulate_text(summaries, out))
     return EXIT_OK
 

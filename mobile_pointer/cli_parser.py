@@ -5,7 +5,8 @@ from __future__ import annotations
 import argparse
 from collections.abc import Callable
 
-from . import __version__
+from ._version import __version__
+from .choices import GAIN_CHOICES, GAIN_SETS, MAX_CHECK_SAMPLES
 
 __all__ = ["ROBOT_HELP", "build_parser", "integer"]
 
@@ -47,8 +48,6 @@ def build_parser(handlers: dict[str, Handler]) -> argparse.ArgumentParser:
     )
     sub = parser.add_subparsers(dest="command", required=True)
 
-    from .scenario import GAIN_CHOICES
-
     simulate = sub.add_parser(
         "simulate",
         help="run a scenario (default: the "
@@ -73,8 +72,6 @@ def build_parser(handlers: dict[str, Handler]) -> argparse.ArgumentParser:
         "--json", action="store_true", help="print the summary JSON on stdout"
     )
     simulate.set_defaults(handler=handlers["simulate"])
-
-    from .control import GAIN_SETS
 
     view = sub.add_parser(
         "view", help="live meshcat view in a browser (server on 127.0.0.1 only)"
@@ -107,13 +104,11 @@ def build_parser(handlers: dict[str, Handler]) -> argparse.ArgumentParser:
         help="dynamics cross-check: Pinocchio vs the "
         "hand-derived model vs the paper as printed",
     )
-    from .paper.check import MAX_SAMPLES
-
     check.add_argument(
         "--samples",
-        type=integer(1, MAX_SAMPLES),
+        type=integer(1, MAX_CHECK_SAMPLES),
         default=1000,
-        help=f"number of random states, 1..{MAX_SAMPLES} (default 1000; "
+        help=f"number of random states, 1..{MAX_CHECK_SAMPLES} (default 1000; "
         "the most takes about 10 s)",
     )
     check.add_argument(

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import re
 from pathlib import Path
 
@@ -10,11 +11,24 @@ import numpy as np
 README = Path(__file__).resolve().parents[1] / "README.md"
 
 
-def test_quick_start_runs():
+def test_quick_start_runs(tmp_path, monkeypatch):
     blocks = re.findall(r"```python\n(.*?)```", README.read_text(), re.DOTALL)
     assert blocks
+    monkeypatch.chdir(tmp_path)  # a user's folder, with the examples in it
+    (tmp_path / "examples").symlink_to(README.parent / "examples")
     namespace: dict = {}
     exec(compile(blocks[0], "README.md", "exec"), namespace)
+    saved = json.loads((tmp_path / "results-tiago" / "summary.json").read_text())
+    assert saved["scenario"]["robot"]["config"] == "tiago"
+    for name, tiago in namespace["runs"].items():
+        assert tiago.robot_name == "tiago"
+        assert set(namespace["figures"]) == {
+            "path.png",
+            "states.png",
+            "torques.png",
+            "errors.png",
+        }
+        assert saved["runs"][name]["error_at_tf"]["pan"] == abs(tiago.error_at_tf.pan)
     run = namespace["run"]
     assert max(abs(e) for e in run.error_at_tf) <= 0.005
     assert all(type(e) is float for e in run.error_at_tf)

@@ -8,10 +8,11 @@
 
 from __future__ import annotations
 
-from typing import Literal, NamedTuple, get_args
+from typing import NamedTuple
 
 import numpy as np
 
+from ..choices import GAIN_SETS, GainSet
 from ..dynamics import ArmDynamics
 from ..errors import InvalidInputError
 from ..pointing import PointingReference, wrap_angle
@@ -29,12 +30,6 @@ __all__ = [
     "GainValues",
     "design_joint_gains",
 ]
-
-#: A gain set: the paper's optimum, or the Riccati gains for an infinite or a
-#: finite horizon.
-GainSet = Literal["optimal", "riccati", "riccati_finite"]
-#: Gain sets a run can use.
-GAIN_SETS: tuple[GainSet, ...] = get_args(GainSet)
 
 
 def design_joint_gains(

@@ -13,6 +13,7 @@ from typing import Any
 
 import numpy as np
 
+from ..choices import MAX_CHECK_SAMPLES
 from ..dynamics import arm_dynamics, hand_derived_terms
 from ..errors import InvalidInputError
 from ..motion import PathState, world_state_from_path
@@ -27,8 +28,8 @@ __all__ = [
     "cross_check",
 ]
 
-#: Most random states of one check: about 9 s on one core (85 µs each).
-MAX_SAMPLES = 100_000
+#: Most random states of one check (:data:`~mobile_pointer.choices.MAX_CHECK_SAMPLES`).
+MAX_SAMPLES = MAX_CHECK_SAMPLES
 #: Half-widths of the uniform sampling ranges (SI units).
 SAMPLE_RANGES = {
     "speed": 5.0,

@@ -95,7 +95,7 @@ def write_manifest(
     folder: Path, kind: FolderKind, files: Iterable[str], **extra: Any
 ) -> None:
     """Leave the manifest: the folder's kind, every file, and ``extra``."""
-    from .. import __version__
+    from .._version import __version__
 
     document = {
         "kind": kind,

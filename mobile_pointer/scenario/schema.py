@@ -16,6 +16,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal, Protocol, get_args
 
+from ..choices import GAIN_CHOICES, GainChoice
 from ..control import GAIN_SETS, GainSet
 from ..dynamics import DYNAMICS_METHODS, DynamicsMethod
 from ..keys import Bound, Choice, Real, Reals, key
@@ -50,10 +51,6 @@ __all__ = [
     "TargetConfig",
 ]
 
-#: What ``simulation.gains`` (and ``--gains``) asks for: one gain set, the
-#: paper's two (``both``) or all three.
-GainChoice = Literal["optimal", "riccati", "riccati_finite", "both", "all"]
-GAIN_CHOICES: tuple[GainChoice, ...] = get_args(GainChoice)
 #: Most output samples (CSV rows) and recording frames of a run.
 MAX_SAMPLES = 1_000_000
 MAX_FRAMES = 15_000  # about 10 MB of animation.html

@@ -13,7 +13,8 @@ import numpy as np
 
 from ..control import GainSchedule, GainSet
 from ..motion import PlatformDemands
-from ..robot import JointLimits
+from ..robot import JointLimits, Robot
+from ..scenario import Scenario
 from ..values import Joints
 
 __all__ = ["PanAxisCrossingError", "Run", "uniform_times"]
@@ -64,6 +65,8 @@ class Run:
         robot_name: The robot's name (for the views' labels).
         controller_rate: The controller's tick rate [Hz] (0: continuous);
             a ticking controller's torque is held between ticks.
+        scenario: The resolved scenario it ran (None if built by hand).
+        robot: The robot it ran on (None if built by hand).
     """
 
     name: GainSet
@@ -83,3 +86,5 @@ class Run:
     platform: PlatformDemands
     robot_name: str = "paper"
     controller_rate: float = 0.0
+    scenario: Scenario | None = field(default=None, repr=False, compare=False)
+    robot: Robot | None = field(default=None, repr=False, compare=False)
