@@ -24,6 +24,19 @@ QUICK = "--quick" in sys.argv
 ROBOT = mp.load_robot()
 BASE: dict = {"simulation": {"duration": 3.0}} if QUICK else {}
 JOINTS = ("pan", "tilt")
+#: The error columns of the rate, latency and sensor tables.
+COLUMNS = ("max |e| after t_f [rad]", "from t_f + 1 s")
+
+
+def table_row(*cells: object) -> str:
+    r"""One Markdown table row; a ``|`` in a cell is escaped (``\|``)."""
+    return "| " + " | ".join(str(c).replace("|", "\\|") for c in cells) + " |"
+
+
+def table_head(*cells: str) -> None:
+    """Print a Markdown table's header and its separator line."""
+    print(table_row(*cells))
+    print("|" + "---|" * len(cells))
 
 
 def run(gains: str = "optimal", **sections: dict) -> mp.Run | None:
@@ -60,19 +73,26 @@ def holds(r: mp.Run | None) -> bool:
 
 def torque_limits() -> None:
     print("\n## 1. Torque limits (URDF: 30 N m)\n")
-    print(
-        "| gains | peak commanded pan [N m] | saturated time [s] | |e_pan(t_f)| "
-        "[rad] | meets e_max at t_f |"
+    table_head(
+        "gains",
+        "peak commanded pan [N m]",
+        "saturated time [s]",
+        "|e_pan(t_f)| [rad]",
+        "meets e_max at t_f",
     )
-    print("|---|---|---|---|---|")
     for gains in ("optimal", "riccati"):
         r = run(gains, actuators={"limits": "urdf"})
         assert r is not None  # continuous control
         s = mp.summarize(r)
         saturated = max(s.saturated_fraction) * r.columns["t"][-1]
         print(
-            f"| {gains} | {s.peak_torque.pan:.2f} | {saturated:.3f} | "
-            f"{s.error_at_tf.pan:.4g} | {s.tolerance_met_at_tf} |"
+            table_row(
+                gains,
+                f"{s.peak_torque.pan:.2f}",
+                f"{saturated:.3f}",
+                f"{s.error_at_tf.pan:.4g}",
+                s.tolerance_met_at_tf,
+            )
         )
 
 
@@ -96,13 +116,12 @@ def coupling_estimate(r: mp.Run) -> float:
 
 def feedforward() -> None:
     print("\n## 2. What the platform feedforward buys (optimal gains)\n")
-    print("| law | max |e_pan| after t_f [rad] | ratio to computed_torque |")
-    print("|---|---|---|")
+    table_head("law", "max |e_pan| after t_f [rad]", "ratio to computed_torque")
     runs = {law: run(controller={"law": law}) for law in mp.control.CONTROL_LAWS}
     ref = late_pan(runs["computed_torque"])
     for law, r in runs.items():
         e = late_pan(r)
-        print(f"| {law} | {e:.4g} | {e / ref:.1f} |")
+        print(table_row(law, f"{e:.4g}", f"{e / ref:.1f}"))
     fixed = runs["computed_torque_fixed_platform"]
     assert fixed is not None
     estimate = coupling_estimate(fixed)
@@ -134,77 +153,112 @@ def rate_and_latency(out: Path) -> None:
     errors = {}
     for rate in rates:
         errors[rate] = run(controller={"rate": float(rate)})
-    print("| rate [Hz] | max |e| after t_f [rad] | from t_f + 1 s | within e_max |")
-    print("|---|---|---|---|")
+    table_head("rate [Hz]", *COLUMNS, "within e_max")
     for rate, r in errors.items():
-        print(f"| {rate} | {late_error(r):.4g} | {steady_error(r):.4g} | {holds(r)} |")
+        print(
+            table_row(rate, f"{late_error(r):.4g}", f"{steady_error(r):.4g}", holds(r))
+        )
     ok = lowest(rates, lambda rate: holds(errors[rate]))
     print(f"\nLowest rate tried that keeps |e| <= e_max after t_f: {ok} Hz.")
     tick_ms = [1, 10, 50] if QUICK else [1, 10, 25, 50, 75, 100, 125, 150, 200]
     results = {
         ms: run(controller={"rate": 1000.0, "latency": ms / 1000.0}) for ms in tick_ms
     }
-    print(
-        "\n| latency at 1 kHz [ms] | max |e| after t_f [rad] | from t_f + 1 s "
-        "| within e_max |"
-    )
-    print("|---|---|---|---|")
+    print()
+    table_head("latency at 1 kHz [ms]", *COLUMNS, "within e_max")
     for ms, r in results.items():
-        print(f"| {ms} | {late_error(r):.4g} | {steady_error(r):.4g} | {holds(r)} |")
+        print(table_row(ms, f"{late_error(r):.4g}", f"{steady_error(r):.4g}", holds(r)))
     worst = max((ms for ms in tick_ms if holds(results[ms])), default=None)
     print(f"\nLargest latency tried that keeps |e| <= e_max after t_f: {worst} ms.")
+    error_vs_rate(rates, errors, out)
+
+
+def error_vs_rate(rates: list[int], runs: dict, out: Path) -> None:
+    """OUT/error_vs_rate.png: the errors against the rate, unstable rates on top.
+
+    A rate whose loop went unstable has no error to plot (the run was
+    stopped); it is marked on the top edge, so every rate tried is shown.
+    """
     from matplotlib.figure import Figure
 
-    fig = Figure(figsize=(6.0, 4.0))
+    gains = mp.load_scenario(BASE or None).gains
+    fig = Figure(figsize=(6.4, 4.2), layout="constrained")
     ax = fig.subplots()
-    stable = [r for r in rates if errors[r] is not None]
-    ax.loglog(stable, [late_error(errors[r]) for r in stable], "o-", label="after t_f")
+    stable = [r for r in rates if runs[r] is not None]
+    unstable = [r for r in rates if runs[r] is None]
+    ax.loglog(stable, [late_error(runs[r]) for r in stable], "o-", label="after t_f")
     ax.loglog(
         stable,
-        [steady_error(errors[r]) for r in stable],
+        [steady_error(runs[r]) for r in stable],
         "s--",
         label="from t_f + 1 s",
     )
-    ax.axhline(0.005, color="tab:purple", lw=1, label="e_max 0.005 rad")
+    limits = {j: getattr(gains, j).e_max for j in JOINTS}
+    if len(set(limits.values())) == 1:
+        limits = {"pan and tilt": limits["pan"]}
+    for (joint, limit), style in zip(limits.items(), ("-", "--"), strict=False):
+        ax.axhline(
+            limit,
+            color="tab:purple",
+            lw=1,
+            ls=style,
+            label=f"e_max {limit:g} rad ({joint})",
+        )
+    if unstable:  # at the top edge: x in Hz, y in axes fractions
+        ax.plot(
+            unstable,
+            [1.0] * len(unstable),
+            "v",
+            color="tab:red",
+            ms=8,
+            clip_on=False,
+            transform=ax.get_xaxis_transform(),
+            label="unstable (run stopped, no error)",
+        )
+        ax.set_xlim(min(rates) / 1.3, max(rates) * 1.3)
     ax.set_xlabel("controller rate [Hz]")
     ax.set_ylabel("max |error|, optimal gains [rad]")
     ax.grid(alpha=0.3, which="both")
-    ax.legend()
-    fig.tight_layout()
+    ax.legend(fontsize=8, loc="lower left")
     fig.savefig(out / "error_vs_rate.png", dpi=110)
 
 
 def sensors() -> None:
     print("\n## 4. Sensors (optimal gains, 1 kHz)\n")
-    print("| sensor | max |e| after t_f [rad] | from t_f + 1 s |")
-    print("|---|---|---|")
+    table_head("sensor", *COLUMNS)
     counts = [1024, 2**20] if QUICK else [1024, 4096, 2**14, 2**16, 2**20]
     for n in counts:
         r = run(controller={"rate": 1000.0}, sensors={"encoder_counts": n})
-        print(f"| {n} counts/rev | {late_error(r):.4g} | {steady_error(r):.4g} |")
+        print(
+            table_row(
+                f"{n} counts/rev", f"{late_error(r):.4g}", f"{steady_error(r):.4g}"
+            )
+        )
     for sigma in [1e-3] if QUICK else [1e-5, 1e-4, 1e-3, 3e-3]:
         r = run(controller={"rate": 1000.0}, sensors={"angle_noise": sigma})
         print(
-            f"| angle noise {sigma:g} rad | {late_error(r):.4g} "
-            f"| {steady_error(r):.4g} |"
+            table_row(
+                f"angle noise {sigma:g} rad",
+                f"{late_error(r):.4g}",
+                f"{steady_error(r):.4g}",
+            )
         )
 
 
 def payload() -> None:
     print("\n## 5. Unmodelled payload at 0.30 m\n")
-    print("| payload [kg] | optimal: max |e| after t_f [rad] | riccati |")
-    print("|---|---|---|")
+    table_head("payload [kg]", "optimal: max |e| after t_f [rad]", "riccati")
     for mass in [0.0, 1.0, 2.0] if QUICK else [0.0, 0.25, 0.5, 1.0, 1.5, 2.0]:
         e = [
             late_error(run(g, model_error={"payload_mass": mass}))
             for g in ("optimal", "riccati")
         ]
-        print(f"| {mass:g} | {e[0]:.4g} | {e[1]:.4g} |")
+        print(table_row(f"{mass:g}", f"{e[0]:.4g}", f"{e[1]:.4g}"))
 
 
 if __name__ == "__main__":
     args = [a for a in sys.argv[1:] if not a.startswith("--")]
-    out = Path(args[0]) if args else Path("robustness_results")
+    out = Path(args[0]) if args else Path("results-robustness")
     out.mkdir(parents=True, exist_ok=True)
     torque_limits()
     feedforward()
