@@ -17,7 +17,7 @@ import base64
 from pathlib import Path
 from typing import Any
 
-from ._meshcat import SceneTree, find_node, meshcat, umsgpack, walk
+from ._meshcat import SceneTree, find_node, meshcat, scene_commands, umsgpack
 from ._meshcat import zmqserver as _server
 
 __all__ = ["OfflineWindow", "offline_visualizer"]
@@ -91,16 +91,7 @@ class OfflineWindow:
 
     def commands(self) -> list[bytes]:
         """Packed commands in the order the server replays them."""
-        out: list[bytes] = []
-        for node in walk(self.tree):
-            if node.object is not None:
-                out.append(node.object)
-            out.extend(node.properties)
-            if node.transform is not None:
-                out.append(node.transform)
-            if node.animation is not None:
-                out.append(node.animation)
-        return out
+        return [data for _, _, data in scene_commands(self.tree)]
 
     def get_scene(self) -> str:
         """The self-contained HTML page (what ``Visualizer.static_html`` returns)."""

@@ -22,13 +22,15 @@ their URDF colours), so the picture is the model. Node names are stable
                                           when it moves
 ``mobile_pointer/target_path``            the target's path (when it moves)
 ``mobile_pointer/path``                   the platform's path (dark line)
+``mobile_pointer/ground``                 a grid on the ground (grey lines)
 ========================================  =====================================
 
 Poses are world poses relative to the ``mobile_pointer`` node. meshcat
 0.3.2's camera always looks at the viewer's origin, so that node is shifted
-to put the middle of the platform's path there, and the camera is placed
-behind the path, looking towards the target, with its far plane beyond the
-target (which may be far away: 141 m in the paper's scenario).
+(animated) to put the point the camera looks at there, and the camera
+(animated too) follows the robot with the target in view
+(:mod:`~mobile_pointer.views.camera`), its far plane beyond the target
+(which may be far away: 141 m in the paper's scenario).
 
 The paper's robot with its fixed target keeps its original look: a green
 line 2 % longer than the farthest distance to the target. With a moving
@@ -47,6 +49,7 @@ import pinocchio as pin
 from ..robot import PaperRobot, Robot
 from ..simulation import Run
 from ._meshcat import Animation, meshcat, mg
+from .camera import follow, ground_grid, three_position
 from .visuals import Y_TO_X, animated_links, material, translation, visual_objects
 
 __all__ = ["LINK_JOINTS", "ROOT", "PointingScene"]
@@ -61,6 +64,8 @@ RAY_RGBA = (0.9, 0.1, 0.1, 1.0)
 TARGET_NODE = f"{ROOT}/target"
 TO_TARGET = f"{ROOT}/to_target"
 CAMERA_RAY = f"{ROOT}/camera_ray"
+CAMERA = "/Cameras/default/rotated/<object>"
+_HEADING, _TILT = 3, 5  # joint ids: the base's and the head's (tilt) frames
 Target = Sequence[float] | Callable[[float], np.ndarray]
 
 
@@ -165,39 +170,10 @@ class PointingScene:
         vis[f"{ROOT}/path"].set_object(_polyline(points, 0x333333))
         if self.moving:
             vis[f"{ROOT}/target_path"].set_object(_polyline(self.target_path, 0xB040B0))
-        self._place_camera(vis)
-
-    def _place_camera(self, vis: meshcat.Visualizer) -> None:
-        """Frame the path, the robot and the target.
-
-        The path's centre goes to the viewer's origin (where meshcat's camera
-        looks), the camera behind the path, away from the target, and its far
-        plane (meshcat's default: 100 m) beyond the target. A target that
-        stays within 20 m of the path's centre is framed too.
-        """
-        low, high = self.path_xy.min(axis=0), self.path_xy.max(axis=0)
-        centre = 0.5 * (low + high)
-        near = np.linalg.norm(self.target_path[:, :2] - centre, axis=1) < 20.0
-        if near.all():
-            low = np.minimum(low, self.target_path[:, :2].min(axis=0))
-            high = np.maximum(high, self.target_path[:, :2].max(axis=0))
-            centre = 0.5 * (low + high)
-        vis[ROOT].set_transform(translation(-centre[0], -centre[1], 0.0))
-        radius = 0.5 * float(np.linalg.norm(high - low)) + 0.5
-        towards = self.target_path[:, :2].mean(axis=0) - centre
-        distance = float(np.linalg.norm(towards))
-        ahead = towards / distance if distance > 1e-9 else np.array([0.0, 1.0])
-        side = np.array([ahead[1], -ahead[0]])
-        x, y = radius * (-1.15 * ahead + 0.45 * side)
-        z = 0.4 * radius
-        if not self.paper:  # a real robot is tall for its path: look down on it
-            pin.forwardKinematics(self.model, self.data, pin.neutral(self.model))
-            z = max(z, 1.5 * float(self.data.oMi[self._pan_id].translation[2]))
-        camera = vis["/Cameras/default/rotated/<object>"]
-        camera.set_property("position", [x, z, -y])  # three.js is y-up
-        reach = float(np.linalg.norm(self.target_path - [*centre, 0.0], axis=1).max())
-        camera.set_property("far", 2.0 * (reach + 2.0 * radius))
-        vis["/Axes"].set_property("visible", False)  # the viewer's origin is not ours
+        ground = np.vstack([self.path_xy, self.target_path[:, :2]])
+        vis[f"{ROOT}/ground"].set_object(ground_grid(ground))
+        for fixed in ("/Grid", "/Axes"):  # the world slides under them
+            vis[fixed].set_property("visible", False)
 
     def poses(self, q: np.ndarray, t: float = 0.0) -> dict[str, np.ndarray]:
         """World poses of the animated nodes at configuration q and time t.
@@ -228,9 +204,44 @@ class PointingScene:
         return out
 
     def show(self, vis: meshcat.Visualizer, q: np.ndarray, t: float = 0.0) -> None:
-        """Put the animated nodes at configuration q and time t."""
+        """Put the animated nodes and the camera at configuration q and time t."""
         for node, pose in self.poses(q, t).items():
             vis[node].set_transform(pose)
+        centre, eye = self.camera([q], [t])
+        vis[ROOT].set_transform(translation(*-centre[0]))
+        vis[CAMERA].set_property("position", three_position(eye[0], centre[0]))
+        self._set_far(vis, eye, [t])
+
+    def camera(
+        self,
+        qs: Sequence[np.ndarray],
+        times: Sequence[float] | np.ndarray,
+        smooth: int = 1,
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """The point the camera looks at and its position at each (q, t) [m].
+
+        :func:`~.camera.follow` of the base, the head and the target.
+        """
+        anchors = np.empty((len(times), 3, 3))
+        for k, (q, t) in enumerate(zip(qs, times, strict=True)):
+            pin.forwardKinematics(
+                self.model, self.data, self.robot.to_pinocchio(q, self._q)
+            )
+            anchors[k, 0] = self.data.oMi[_HEADING].translation
+            anchors[k, 1] = self.data.oMi[_TILT].translation
+            anchors[k, 2] = self.target_at(float(t))
+        return follow(anchors[:, 0], anchors[:, 1], anchors[:, 2], smooth)
+
+    def _set_far(
+        self,
+        vis: meshcat.Visualizer,
+        eyes: np.ndarray,
+        times: Sequence[float] | np.ndarray,
+    ) -> None:
+        """The far plane beyond the target from every camera position."""
+        targets = np.array([self.target_at(float(t)) for t in times])
+        reach = float(np.linalg.norm(targets - eyes, axis=1).max())
+        vis[CAMERA].set_property("far", 2.0 * reach + 10.0)
 
     def animation(
         self,
@@ -246,9 +257,15 @@ class PointingScene:
         """
         animation = Animation(default_framerate=frame_rate)
         scaled = {CAMERA_RAY} | ({TO_TARGET} if self.scaled_line else set())
+        qs = [configuration(float(t)) for t in times]
+        centres, eyes = self.camera(qs, times, smooth=max(1, round(frame_rate / 2)))
+        self._set_far(vis, eyes, times)
         for frame, t in enumerate(times):
             with animation.at_frame(vis, frame) as keys:
-                for node, pose in self.poses(configuration(t), float(t)).items():
+                keys[ROOT].set_transform(translation(*-centres[frame]))
+                position = three_position(eyes[frame], centres[frame])
+                keys[CAMERA].set_property("position", "vector3", position)
+                for node, pose in self.poses(qs[frame], float(t)).items():
                     if node in scaled:
                         scale = np.linalg.norm(pose[:3, :3], axis=0)
                         pose = pose.copy()

@@ -9,10 +9,13 @@ rebinding domain cannot read the scene), accepts a websocket only from a
 page of those origins, and takes its ZMQ commands on a socket file in a
 folder only this user can open (``ipc://``), not on a TCP port. Nothing a
 request carries is printed: meshcat's and tornado's messages are off the
-terminal. Run as ``python -m mobile_pointer.views.server [--web-port P]``:
-it prints ``zmq_url=...`` and ``web_url=...`` and stops on SIGTERM or
-SIGINT. :class:`MeshcatServer` runs it for a ``with`` block (SIGTERM, then
-SIGKILL); the server also stops within 0.5 s if its parent dies.
+terminal. Each page is sent its own queue (:class:`~._meshcat.Outbox`) as
+fast as it reads: one that stalls gets each node's latest pose when it reads
+again, one that connects the scene as it now is, and none holds up another.
+Run as ``python -m mobile_pointer.views.server [--web-port P]``: it prints
+``zmq_url=...`` and ``web_url=...`` and stops on SIGTERM or SIGINT.
+:class:`MeshcatServer` runs it for a ``with`` block (SIGTERM, then SIGKILL);
+the server also stops within 0.5 s if its parent dies.
 """
 
 from __future__ import annotations
@@ -41,6 +44,8 @@ LOOPBACK = "127.0.0.1"
 FIRST_PORT = 7000
 #: Ports tried after the first before giving up.
 PORT_ATTEMPTS = 100
+#: SO_SNDBUF of a page's connection [bytes] (the kernel doubles it).
+SEND_BUFFER = 128 * 1024
 LOG = logging.getLogger(__name__)
 
 
@@ -53,8 +58,9 @@ def _serve(first_port: int, parent: int | None) -> int:  # pragma: no cover
     import tornado.httpserver
     import tornado.ioloop
     import tornado.web
+    import tornado.websocket
 
-    from ._meshcat import zmqserver
+    from ._meshcat import Outbox, scene_commands, zmqserver
 
     for name in ("tornado", "tornado.access", "tornado.application", "tornado.general"):
         logger = logging.getLogger(name)
@@ -83,20 +89,41 @@ def _serve(first_port: int, parent: int | None) -> int:  # pragma: no cover
             return parts.scheme == "http" and parts.netloc in hosts
 
         def open(self) -> None:
+            self.outbox, self.sending = Outbox(), False
+            # A stalled page's stale poses coalesce in its outbox, not in
+            # a kernel buffer of up to tcp_wmem's 4 MiB.
+            stream = self.ws_connection.stream
+            stream.socket.setsockopt(socket.SOL_SOCKET, socket.SO_SNDBUF, SEND_BUFFER)
             self.bridge.websocket_pool.add(self)
             self.bridge.send_scene(self)
 
+        def post(self, command: str, path: tuple[str, ...], data: bytes) -> None:
+            """Queue a command; start sending unless already sending."""
+            self.outbox.put(command, path, data)
+            if not self.sending:
+                self.sending = True
+                tornado.ioloop.IOLoop.current().add_callback(self.send_queued)
+
+        async def send_queued(self) -> None:
+            """Send the queue, each message once the previous one is written."""
+            try:
+                while (data := self.outbox.pop()) is not None:
+                    await self.write_message(data, binary=True)
+            except tornado.websocket.WebSocketClosedError:
+                self.outbox.clear()
+            finally:
+                self.sending = False
+
         def on_close(self) -> None:
             self.bridge.websocket_pool.discard(self)
+            self.outbox.clear()
 
     class LoopbackApplication(tornado.web.Application):
         def listen(self, port: int, address: str | None = None, **kwargs: Any) -> Any:
-            """Listen on 127.0.0.1 only, with SO_REUSEADDR.
+            """Listen on 127.0.0.1 only; OSError if taken (meshcat tries the next).
 
-            Without SO_REUSEADDR a port whose previous server was stopped
-            with a page open (its side of the connection in TIME-WAIT for a
-            minute) could not be listened on again. A port taken by anyone
-            raises OSError: meshcat's search then tries the next one.
+            SO_REUSEADDR: a port left in TIME-WAIT by a page still open when
+            its server stopped can be listened on again.
             """
             if port >= first_port + PORT_ATTEMPTS or port > 65535:
                 raise RuntimeError(
@@ -135,6 +162,16 @@ def _serve(first_port: int, parent: int | None) -> int:  # pragma: no cover
                     "%d %r", handler.get_status(), handler.request.uri
                 ),
             )
+
+        def forward_to_websockets(self, frames: list[bytes]) -> None:
+            command, path, data = frames
+            parts = tuple(part for part in path.decode("utf-8").split("/") if part)
+            for websocket in list(self.websocket_pool):
+                websocket.post(command.decode("utf-8"), parts, data)
+
+        def send_scene(self, websocket: GuardedSocket) -> None:
+            for command, path, data in scene_commands(self.tree):
+                websocket.post(command, path, data)
 
     private = Path(tempfile.mkdtemp(prefix="mobile-pointer-view-"))  # mode 0700
     zmqserver.DEFAULT_FILESERVER_PORT = first_port
@@ -284,11 +321,6 @@ class MeshcatServer:
 if __name__ == "__main__":  # pragma: no cover
     parser = argparse.ArgumentParser(description="meshcat server on 127.0.0.1 only")
     parser.add_argument("--web-port", type=int, default=FIRST_PORT)
-    parser.add_argument(
-        "--parent",
-        type=int,
-        default=None,
-        help="exit when this process is no longer our parent",
-    )
+    parser.add_argument("--parent", type=int, help="exit when no longer our parent")
     arguments = parser.parse_args()
     sys.exit(_serve(arguments.web_port, arguments.parent))
