@@ -12,16 +12,20 @@ is therefore named by a hash of every source the compiled code reads
 from __future__ import annotations
 
 import contextlib
+import functools
 import hashlib
+import logging
 import os
 import tempfile
+import threading
+import time
 from collections.abc import Iterator
 from pathlib import Path
 
 import numba
 from numba.core import config as numba_config
 
-__all__ = ["SOURCES", "cache_folder", "compiled_here"]
+__all__ = ["SOURCES", "cache_folder", "compile_notice", "compiled_here", "is_cold"]
 
 _HERE = Path(__file__).resolve().parent
 _PACKAGE = _HERE.parents[1]
@@ -44,8 +48,9 @@ SOURCES = (
 )
 
 
+@functools.cache
 def cache_folder() -> Path:
-    """The first writable folder for this version of the sources."""
+    """The first writable folder for this version of the sources (found once)."""
     digest = hashlib.sha256(numba.__version__.encode())
     for path in SOURCES:
         digest.update(path.name.encode())
@@ -81,3 +86,50 @@ def compiled_here() -> Iterator[Path]:
         yield folder
     finally:
         numba_config.CACHE_DIR = previous  # type: ignore[attr-defined]
+
+
+#: The measured cold compile on this project's 2-core machines [s of CPU].
+COMPILE_SECONDS = 35
+#: Seconds between the "still compiling" lines.
+TICK_SECONDS = 10.0
+_announced = False
+
+
+def is_cold(folder: Path) -> bool:
+    """Whether numba has cached nothing in ``folder`` yet (a first run)."""
+    return not any(folder.glob("*.nbi"))
+
+
+@contextlib.contextmanager
+def compile_notice(folder: Path) -> Iterator[None]:
+    """Say on stderr (the ``mobile_pointer`` log) that a cold compile runs.
+
+    Once per process, only when the cache is cold: a line before, one every
+    ``TICK_SECONDS`` while it lasts, and one with the time it took.
+    """
+    global _announced
+    if _announced or not is_cold(folder):
+        yield
+        return
+    _announced = True
+    log = logging.getLogger("mobile_pointer")
+    log.warning(
+        "compiling the fast path once (about %d s; later runs load it from %s) ...",
+        COMPILE_SECONDS,
+        folder,
+    )
+    start = time.monotonic()
+    done = threading.Event()
+
+    def tick() -> None:
+        while not done.wait(TICK_SECONDS):
+            log.warning("... still compiling (%.0f s)", time.monotonic() - start)
+
+    ticker = threading.Thread(target=tick, name="compile-notice", daemon=True)
+    ticker.start()
+    try:
+        yield
+    finally:
+        done.set()
+        ticker.join()
+        log.warning("compiled the fast path in %.0f s", time.monotonic() - start)

@@ -22,6 +22,7 @@ from ..parts import LoopParts
 from ..piecewise import unstable_loop
 from ..run import PanAxisCrossingError, uniform_times
 from ..samples import HeldCommand, Sampled, sampled_run
+from .cache import cache_folder, compile_notice
 from .coverage import uncovered
 from .driver import DivergedError, FastLoop
 from .tables import loop_table
@@ -48,7 +49,17 @@ class FastPath:
     def run(
         self, parts: LoopParts, schedule: GainSchedule, times: np.ndarray
     ) -> Sampled:
-        """The run, compiled (``IntegrationPath.run``)."""
+        """The run, compiled (``IntegrationPath.run``).
+
+        The first run on a cold cache compiles the loop, and says so on
+        stderr (``cache.compile_notice``).
+        """
+        with compile_notice(cache_folder()):
+            return self._run(parts, schedule, times)
+
+    def _run(
+        self, parts: LoopParts, schedule: GainSchedule, times: np.ndarray
+    ) -> Sampled:
         sc = parts.scenario
         robot = parts.robot
         assert isinstance(robot, PaperRobot)  # require_covered refuses the others
