@@ -84,8 +84,37 @@ def _motion_checks(scenario: Scenario) -> None:
             ) from None
 
 
+def _kind_checks(scenario: Scenario) -> None:
+    """Refuse a key set for a kind other than the section's own.
+
+    ``[target] velocity = [...]`` without ``kind = "velocity"`` would be
+    read by no one: the message names the kind that reads it. A key at its
+    default is never refused (``examples/paper.toml`` lists them all).
+    """
+    for section in ("target", "platform"):
+        config = getattr(scenario, section)
+        default = type(config)()
+        read = config.KIND_KEYS[config.kind]
+        for names in config.KIND_KEYS.values():
+            for name in names:
+                value = getattr(config, name)
+                if name in read or value == getattr(default, name):
+                    continue
+                readers = [k for k, keys in config.KIND_KEYS.items() if name in keys]
+                raise ScenarioError(
+                    f"{section}.{name}",
+                    value,
+                    f"its default {getattr(default, name)!r} with {section}.kind "
+                    f"= {config.kind!r}, which does not read it",
+                    f"only {section}.kind = "
+                    + " or ".join(repr(k) for k in readers)
+                    + " does: set the kind, or remove the key",
+                )
+
+
 def _cross_checks(scenario: Scenario) -> None:
     """Checks that involve several keys."""
+    _kind_checks(scenario)
     check_conditions(
         scenario.controller,
         scenario.sensors,

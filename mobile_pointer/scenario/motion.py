@@ -8,9 +8,10 @@ paths are relative to the scenario file.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Literal, get_args
+from typing import ClassVar, Literal, get_args
 
 from ..keys import Bound, Choice, Real, Reals, Rows, Text, key
 from ..motion import (
@@ -75,6 +76,21 @@ class RobotConfig:
 class TargetConfig:
     """``[target]``: what the arm points at, fixed or moving."""
 
+    #: The keys each kind reads (every other key of a kind is unused).
+    KIND_KEYS: ClassVar[Mapping[str, tuple[str, ...]]] = {
+        "fixed": ("position",),
+        "velocity": ("position", "velocity"),
+        "orbit": (
+            "orbit_centre",
+            "orbit_radius",
+            "orbit_height",
+            "orbit_angular_speed",
+            "orbit_phase",
+        ),
+        "waypoints": ("waypoints",),
+        "csv": ("csv",),
+    }
+
     kind: TargetKind = key("fixed", Choice(TARGET_KINDS), "how the target moves")
     position: tuple[float, ...] = key(
         (100.0, 100.0, 10.0),
@@ -128,6 +144,23 @@ class TargetConfig:
 @dataclass(frozen=True)
 class PlatformConfig:
     """``[platform]``: the prescribed motion."""
+
+    #: The keys each kind reads (every other key of a kind is unused).
+    KIND_KEYS: ClassVar[Mapping[str, tuple[str, ...]]] = {
+        "wheel_speeds": (
+            "initial_pose",
+            "knot_times",
+            "right_wheel_speeds",
+            "left_wheel_speeds",
+        ),
+        "waypoints": (
+            "waypoints",
+            "top_speed",
+            "acceleration_limit",
+            "lateral_acceleration_limit",
+        ),
+        "csv": ("csv", "max_side_slip"),
+    }
 
     kind: PlatformKind = key(
         "wheel_speeds", Choice(PLATFORM_KINDS), "how the platform moves"

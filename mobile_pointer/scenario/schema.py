@@ -67,6 +67,9 @@ MAX_RHS_EVALUATIONS = 200_000
 _DISTANCE = Bound(0.0, 1e6, "m", magnitude=True)
 _ANGLE = Bound(0.0, 1000.0, "rad", magnitude=True)
 _ARM_RATE = Bound(0.0, 100.0, "rad/s", magnitude=True)
+# Two turns either way of a continuous pan: more is a value in degrees by
+# mistake (90 would be 14 turns), never a start a user means.
+_INITIAL_ANGLE = Bound(0.0, 4.0 * math.pi, "rad", magnitude=True)
 _WEIGHT = Real(Bound(1e-6, 1e6))
 
 
@@ -89,7 +92,9 @@ class ArmConfig:
     """``[arm]``: the arm's initial state and the controller's model."""
 
     initial_position: tuple[float, ...] = key(
-        (0.0, 0.0), Reals(_ANGLE, ARM_JOINTS), "pan and tilt at t = 0 [rad]"
+        (0.0, 0.0),
+        Reals(_INITIAL_ANGLE, ARM_JOINTS),
+        "pan and tilt at t = 0 [rad], each within 4 pi (two turns: more is degrees)",
     )
     initial_velocity: tuple[float, ...] = key(
         (0.0, 0.0), Reals(_ARM_RATE, ARM_JOINTS), "pan and tilt rates at t = 0 [rad/s]"

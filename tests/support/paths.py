@@ -14,6 +14,7 @@ TOLERANCE = {
     "tilt_error": 1e-9,
     "pan_measured": 1e-9,
     "tilt_measured": 1e-9,
+    "line_of_sight_error": 1e-9,  # an angle: the state's error, like them
     "pan_rate": 1e-8,
     "tilt_rate": 1e-8,
     "tau_pan": 1e-7,
