@@ -4,8 +4,11 @@ One call of :meth:`DiscreteController.step` per tick: the arm measurements
 and the platform's state (as the robot knows them) in, the torques to apply
 now out. The torque computed at tick k is applied at tick ``k + latency
 ticks`` (the latency buffer is inside); until the buffer has filled, the
-first command is repeated. Between ticks the caller holds the torque (zero-
-order hold). The law itself is any :data:`~mobile_pointer.control.laws.
+first command is repeated: for the first ``latency`` seconds the arm gets
+the torque decided at t = 0. Each tick's own decision is kept in
+:attr:`DiscreteController.decided` (the run logs it as
+``tau_pan_decided``). Between ticks the caller holds the torque (zero-order
+hold). The law itself is any :data:`~mobile_pointer.control.laws.
 ArmController` (Eqs. 18, 20 for the paper's).
 """
 
@@ -66,13 +69,17 @@ class DiscreteController:
         self.limits = limits
         self.latency_ticks = latency_ticks
         self._buffer: deque[ArmCommand] = deque()
+        #: ``(t, tau_pan, tau_tilt)`` decided at each tick since the last
+        #: reset [s, N m, N m]: before the latency delays it.
+        self.decided: list[tuple[float, float, float]] = []
         self._q = np.zeros(5)
         self._v = np.zeros(5)
         self._a = np.zeros(3)
 
     def reset(self) -> None:
-        """Forget the latency buffer (before a new run)."""
+        """Forget the latency buffer and the decisions (before a new run)."""
         self._buffer.clear()
+        self.decided.clear()
 
     def step(
         self, t: float, measurement: ArmMeasurement, platform: PlatformState
@@ -100,6 +107,7 @@ class DiscreteController:
         v[3], v[4] = measurement.pan_rate, measurement.tilt_rate
         a[0], a[1], a[2] = ax, ay, platform.yaw_acceleration
         command = self.law.command(t, q, v, a, reference)
+        self.decided.append((t, command.tau_pan, command.tau_tilt))
         if self.latency_ticks == 0:
             return command
         buffer = self._buffer

@@ -15,7 +15,6 @@ from collections.abc import Callable
 from typing import Any
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
 from ..control import DiscreteController, GainSchedule, controller_for_law
 from ..errors import PointingSingularityError
@@ -43,6 +42,8 @@ class ReferencePath:
         Raises:
             RuntimeError: Besides the protocol's errors, if scipy fails.
         """
+        from scipy.integrate import solve_ivp
+
         sc = parts.scenario
         law = controller_for_law(sc.controller.law, parts.controller_dynamics, schedule)
         loop = ClosedLoop(
@@ -59,6 +60,7 @@ class ReferencePath:
         rate = sc.controller.rate
         start = time.perf_counter()
         held: Callable[[float], HeldCommand | None] = _no_hold
+        decided = None
         dense: Any
         try:
             if rate > 0.0:
@@ -75,6 +77,7 @@ class ReferencePath:
                     sc.simulation.atol,
                 )
                 held, nfev = dense.held_at, dense.rhs_evaluations
+                decided = np.array(discrete.decided, dtype=float)
             else:
                 solution = solve_ivp(
                     loop.rhs,
@@ -110,6 +113,7 @@ class ReferencePath:
             nfev,
             wall_time,
             dense,
+            decided,
         )
 
 

@@ -106,7 +106,11 @@ COLUMN: LoopSample[int] = LoopSample._make(range(len(LoopSample._fields)))
 #: desired pan on the same turn as the actual pan (within pi of it), so the
 #: two can be plotted together; the error ``pan_error`` is wrapped. The last,
 #: ``line_of_sight_error``, is computed from the others after the run: the
-#: angle by which the pointing axis misses the target.
+#: angle by which the pointing axis misses the target. ``tau_pan_decided``
+#: and ``tau_tilt_decided`` are what a ticking controller decided at its last
+#: tick, before its latency: ``tau_pan`` is the command in force (decided
+#: ``latency`` earlier); without latency, and in continuous control, they
+#: are equal.
 CSV_COLUMNS: tuple[str, ...] = (
     "t",
     *(
@@ -114,6 +118,8 @@ CSV_COLUMNS: tuple[str, ...] = (
         for name in LoopSample._fields
         if name not in ("acceleration", "yaw_acceleration", "reached")
     ),
+    "tau_pan_decided",
+    "tau_tilt_decided",
     "line_of_sight_error",
 )
 
@@ -165,6 +171,7 @@ def sampled_run(
     rhs_evaluations: int,
     wall_time_s: float,
     dense: Callable[[Any], np.ndarray],
+    decided: np.ndarray | None = None,
 ) -> Sampled:
     """A path's rows as the run's columns, demands and time out of reach.
 
@@ -176,9 +183,20 @@ def sampled_run(
         rhs_evaluations: Right-hand-side evaluations of the integration.
         wall_time_s: Its wall time [s].
         dense: The integration's dense output.
+        decided: A ticking controller's decisions, ``(t, tau_pan,
+            tau_tilt)`` per tick (``DiscreteController.decided``); None in
+            continuous control (the decision is the command).
     """
     columns = {name: rows[:, k] for k, name in enumerate(LoopSample._fields)}
     columns["t"] = times
+    if decided is None or len(decided) == 0:
+        columns["tau_pan_decided"] = columns["tau_pan"]
+        columns["tau_tilt_decided"] = columns["tau_tilt"]
+    else:  # the last tick at or before each time
+        tick = np.searchsorted(decided[:, 0], times, side="right") - 1
+        tick = np.clip(tick, 0, len(decided) - 1)
+        columns["tau_pan_decided"] = decided[tick, 1]
+        columns["tau_tilt_decided"] = decided[tick, 2]
     demands = peak_demands(
         columns["speed"],
         columns["yaw_rate"],

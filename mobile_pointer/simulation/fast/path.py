@@ -121,6 +121,7 @@ class FastPath:
             solution.rhs_evaluations,
             wall_time,
             solution,
+            None if tick is None else np.array(tick.controller.decided, dtype=float),
         )
 
 
