@@ -13,8 +13,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import brentq
-from scipy.special import gammainc
 
 from ..errors import InvalidInputError, require_finite, require_positive
 
@@ -93,6 +91,8 @@ def _moments(lam: float, horizon: float, count: int) -> list[float]:
     ``I_n = n! / (2 lam)^(n+1) P(n+1, 2 lam T)`` with P the regularised lower
     incomplete gamma function (no cancellation for small lam T).
     """
+    from scipy.special import gammainc
+
     x = 2.0 * lam * horizon
     return [
         math.factorial(n) / (2.0 * lam) ** (n + 1) * float(gammainc(n + 1, x))
@@ -215,6 +215,8 @@ def critically_damped_gains(
             "weights whose optimum has 1e-3 < lam t_f < 1e4",
             f"J is smallest at lam t_f = {grid[best] * horizon:.3g}",
         )
+    from scipy.optimize import brentq
+
     lam = brentq(
         critically_damped_cost_derivative,
         grid[best - 1],

@@ -18,8 +18,6 @@ import bisect
 from collections.abc import Sequence
 
 import numpy as np
-from scipy.integrate import solve_ivp
-from scipy.linalg import solve_continuous_are
 
 from ..errors import InvalidInputError, require_finite
 from .optimal import GainWeights, PDGains
@@ -39,6 +37,8 @@ def riccati_gains(weights: GainWeights) -> PDGains:
     Solved with ``scipy.linalg.solve_continuous_are``; the closed form
     ``K_p = sqrt(q_1/r)``, ``K_v = sqrt((q_2 + 2 sqrt(q_1 r))/r)`` is a test.
     """
+    from scipy.linalg import solve_continuous_are
+
     q, r = weights.matrices()
     p = solve_continuous_are(_DOUBLE_INTEGRATOR_A, _DOUBLE_INTEGRATOR_B, q, r)
     k = np.linalg.solve(r, _DOUBLE_INTEGRATOR_B.T @ p)
@@ -91,6 +91,8 @@ class FiniteHorizonGains:
         self.steady = riccati_gains(weights)
         rate = 2.0 * fastest_pole(self.steady)  # of P near P_inf [1/s]
         stiff = rate * horizon > STIFF_RICCATI
+        from scipy.integrate import solve_ivp
+
         solution = solve_ivp(
             self._rate,
             (horizon, 0.0),

@@ -12,7 +12,6 @@ import bisect
 from typing import Any
 
 import numpy as np
-from scipy.interpolate import PPoly
 
 from .curve_formulas import cubic
 
@@ -31,6 +30,8 @@ class PiecewiseCubic:
     """
 
     def __init__(self, spline: Any) -> None:
+        from scipy.interpolate import PPoly
+
         poly = spline if isinstance(spline, PPoly) else PPoly.from_spline(spline)
         coefficients = np.asarray(poly.c, dtype=float)
         if coefficients.shape[0] != 4:

@@ -15,7 +15,6 @@ import math
 from pathlib import Path
 
 import numpy as np
-from scipy.interpolate import CubicHermiteSpline, make_smoothing_spline
 
 from ..errors import InvalidInputError, require_positive
 from .drives import PathPoint
@@ -65,6 +64,8 @@ class RecordedDrive:
     """
 
     def __init__(self, path: str | Path, max_side_slip: float = MAX_SIDE_SLIP) -> None:
+        from scipy.interpolate import CubicHermiteSpline, make_smoothing_spline
+
         bound = require_positive("max_side_slip", max_side_slip, "a speed")
         table = read_table(path, _COLUMNS, min_rows=4)
         kept = _thinned(len(table["t"]), MAX_SMOOTHED_RECORDS)

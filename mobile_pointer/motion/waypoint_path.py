@@ -17,7 +17,6 @@ import math
 from collections.abc import Sequence
 
 import numpy as np
-from scipy.interpolate import CubicHermiteSpline, CubicSpline
 
 from ..errors import InvalidInputError, require_positive
 from .drives import PathPoint
@@ -72,6 +71,8 @@ class WaypointDrive:
     def __init__(
         self, waypoints: Sequence[Sequence[float]], limits: SpeedLimits | None = None
     ) -> None:
+        from scipy.interpolate import CubicHermiteSpline, CubicSpline
+
         limits = limits or SpeedLimits()
         points = np.asarray(waypoints, dtype=float)
         if points.ndim != 2 or points.shape[1] != 2 or len(points) < 2:

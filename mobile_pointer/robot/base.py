@@ -13,16 +13,18 @@ from abc import ABC, abstractmethod
 from collections.abc import Sequence
 from functools import cached_property
 from pathlib import Path
-from typing import ClassVar
+from typing import TYPE_CHECKING, ClassVar
 
 import numpy as np
 import pinocchio as pin
-import yourdfpy
 
 from ..errors import RobotDescriptionError
 from ..values import Joints
 from .chain import PointingChain, Rays
 from .parameters import JointLimits
+
+if TYPE_CHECKING:
+    import yourdfpy
 
 __all__ = ["Robot"]
 

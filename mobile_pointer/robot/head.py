@@ -12,17 +12,20 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 from xml.etree import ElementTree
 
 import numpy as np
 import pinocchio as pin
-import yourdfpy
 
 from ..errors import ModelAssumptionError, RobotDescriptionError
 from ..values import Joints
 from .base import Robot
 from .parameters import joint_limits
 from .spec import RobotSpec, load_spec
+
+if TYPE_CHECKING:
+    import yourdfpy
 
 __all__ = ["MAX_PAN_TILT", "HeadRobot", "load_head_robot"]
 
@@ -274,6 +277,8 @@ def _read_urdf(path: Path) -> yourdfpy.URDF:
         raise RobotDescriptionError(
             str(path), f"not a URDF: its root element is <{root.tag}>, not <robot>"
         )
+    import yourdfpy
+
     try:
         return yourdfpy.URDF.load(str(path), build_scene_graph=False, load_meshes=False)
     except Exception as exc:  # yourdfpy raises many types on a bad URDF

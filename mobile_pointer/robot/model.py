@@ -10,11 +10,11 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 from xml.etree import ElementTree
 
 import numpy as np
 import pinocchio as pin
-import yourdfpy
 
 from ..errors import RobotDescriptionError
 from ..values import ARM_JOINTS, Joints
@@ -27,6 +27,9 @@ from .parameters import (
     read_parameters,
     require_limit_tag,
 )
+
+if TYPE_CHECKING:
+    import yourdfpy
 
 __all__ = ["PaperRobot", "default_urdf_path"]
 
@@ -146,6 +149,8 @@ def _load_yourdfpy(path: Path) -> yourdfpy.URDF:
                 raise RobotDescriptionError(
                     f"{tag} '{name}'", f"missing in {path}; {tag}s are {present}"
                 )
+    import yourdfpy
+
     try:
         return yourdfpy.URDF.load(str(path), build_scene_graph=True, load_meshes=False)
     except Exception as exc:  # yourdfpy raises many types on bad URDF

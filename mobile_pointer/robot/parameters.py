@@ -10,12 +10,15 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, fields
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pinocchio as pin
-import yourdfpy
 
 from ..errors import ModelAssumptionError, RobotDescriptionError
+
+if TYPE_CHECKING:
+    import yourdfpy
 
 __all__ = [
     "GEOMETRY_TOLERANCE",

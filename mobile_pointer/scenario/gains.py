@@ -6,7 +6,6 @@ from dataclasses import dataclass, fields
 from typing import Any
 
 import numpy as np
-from scipy.optimize import brentq
 
 from ..control import (
     GAIN_SETS,
@@ -115,6 +114,8 @@ def _wide_optimal_gains(
             f"J is smallest at lam t_f = {lam_tf:.3g}: {heavier} dominate "
             "the others too much",
         )
+    from scipy.optimize import brentq
+
     try:
         lam = brentq(
             critically_damped_cost_derivative,

@@ -14,7 +14,6 @@ import math
 from typing import Any
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
 from ..control import DiscreteController
 from ..errors import UnstableLoopError
@@ -96,6 +95,8 @@ def run_discrete(
     Raises:
         UnstableLoopError: If an arm rate passes ``DIVERGED_RATE``.
     """
+    from scipy.integrate import solve_ivp
+
     ticks = uniform_times(duration, rate)
     out = DiscreteTrajectory(ticks)
     controller.reset()
