@@ -40,10 +40,11 @@ def _emit(document: dict[str, Any], as_json: bool, text: Callable[[], str]) -> N
 
 
 def _cmd_check(args: argparse.Namespace) -> int:
-    from .paper import cross_check, format_report
     from .robot import PaperRobot, load_robot
 
     robot = load_robot() if args.urdf is None else PaperRobot(Path(args.urdf))
+    from .paper import cross_check, format_report
+
     report = cross_check(robot, samples=args.samples, seed=args.seed)
     _emit(report, args.json, lambda: format_report(report))
     return EXIT_OK
@@ -60,6 +61,23 @@ def _scenario(args: argparse.Namespace, override_gains: bool = True) -> Any:
     return scenario
 
 
+def _is_scenario(path: str) -> bool:
+    """Whether a file's top-level tables are a scenario's sections."""
+    import dataclasses
+    import tomllib
+
+    from .scenario import Scenario
+
+    sections = {f.name for f in dataclasses.fields(Scenario)} - {"robot"}
+    try:
+        if Path(path).stat().st_size > 1_000_000:  # no scenario is this big
+            return False
+        data = tomllib.loads(Path(path).read_text(encoding="utf-8"))
+    except (OSError, UnicodeError, tomllib.TOMLDecodeError):
+        return False
+    return bool(sections & set(data))
+
+
 def _robot(args: argparse.Namespace, scenario: Any) -> Any:
     """``--robot``, else ``--urdf``, else the scenario's ``robot.config``.
 
@@ -70,22 +88,34 @@ def _robot(args: argparse.Namespace, scenario: Any) -> Any:
     from .scenario import robot_for
 
     if getattr(args, "robot", None):
-        return load_robot(args.robot)
+        try:
+            return load_robot(args.robot)
+        except MobilePointerError:
+            if _is_scenario(args.robot):
+                raise InvalidInputError(
+                    "--robot",
+                    args.robot,
+                    "a robot name or a robot config",
+                    f"it is a scenario: pass it as --config {args.robot}",
+                ) from None
+            raise
     if getattr(args, "urdf", None):
         return PaperRobot(Path(args.urdf))
     return robot_for(scenario)
 
 
 def _cmd_simulate(args: argparse.Namespace) -> int:
-    from .api import save
-    from .results import check_output_folder, simulate_text, summarize
+    from .results import check_output_folder
     from .scenario import require_output_limits
-    from .simulation import PointingSimulation
 
     out = Path(args.out)
     check_output_folder(out)
     scenario = _scenario(args)
     require_output_limits(scenario)
+    from .api import save
+    from .results import simulate_text, summarize
+    from .simulation import PointingSimulation
+
     robot = _robot(args, scenario)
     simulation = PointingSimulation(robot, scenario)
     simulation.require_affordable(scenario.gain_sets())
@@ -107,11 +137,12 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
 
 def _cmd_view(args: argparse.Namespace) -> int:
     from .scenario import require_output_limits
-    from .simulation import PointingSimulation
-    from .views.live import live_view
 
     scenario = _scenario(args, override_gains=False)
     require_output_limits(scenario)
+    from .simulation import PointingSimulation
+    from .views.live import live_view
+
     name = args.gains or scenario.animation.gains
     robot = _robot(args, scenario)
     print(f"simulating with the {name} gains ...", file=sys.stderr)
@@ -126,21 +157,19 @@ def _cmd_view(args: argparse.Namespace) -> int:
 
 
 def _cmd_gains(args: argparse.Namespace) -> int:
-    from .results import gains_text
     from .scenario import gain_report
 
     scenario = _scenario(args)
+    from .results import gains_text
+
     report = gain_report(scenario, _robot(args, scenario).name)
     _emit(report.to_json(), args.json, lambda: gains_text(report))
     return EXIT_OK
 
 
 def _cmd_sweep(args: argparse.Namespace) -> int:
-    from .sweeps import EngineOptions, expand_cases, load_sweep, run_sweep
+    from .sweeps import expand_cases, load_sweep
     from .sweeps.cluster import check_scheduler, check_workers
-    from .sweeps.engine import open_store
-    from .sweeps.summary import sweep_summary, sweep_text
-    from .views.sweep_plots import save_sweep_figures
 
     spec = load_sweep(args.config)  # all checked before any cluster starts
     if args.scheduler:
@@ -152,6 +181,11 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
         print(f"expanding the sweep: {count} cases ...", file=sys.stderr, flush=True)
 
     cases = expand_cases(spec, expanded)
+    from .sweeps import EngineOptions, run_sweep
+    from .sweeps.engine import open_store
+    from .sweeps.summary import sweep_summary, sweep_text
+    from .views.sweep_plots import save_sweep_figures
+
     options = EngineOptions(args.scheduler, args.workers)
     store = open_store(spec, cases, args.out)  # the folder's, checked and held
     try:

@@ -5,12 +5,17 @@ the key or option at fault, before any run, nothing written.
 from __future__ import annotations
 
 import shutil
+import subprocess
+import sys
+from pathlib import Path
 
 import pytest
 
 import mobile_pointer.simulation
 from mobile_pointer.cli import main
 from mobile_pointer.robot.spec import CONFIGS
+
+ROOT = Path(__file__).resolve().parents[1]
 
 HUGE = "1" + "0" * 400  # an integer beyond the float range
 
@@ -138,3 +143,24 @@ def test_a_bad_robot_config_names_the_key(tmp_path, capsys, no_run, name):
     err = _simulate_error(capsys, tmp_path, f"[robot]\nconfig = '{name}'\n")
     assert "robot.config = " in err
     assert str(tmp_path) + "'" not in err  # not the scenario's folder
+
+
+def test_a_scenario_given_as_robot_hints_at_config(tmp_path):
+    """``--robot examples/tiago.toml`` is a mistake a user makes: say which flag."""
+    result = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "mobile_pointer",
+            "simulate",
+            "--robot",
+            str(ROOT / "examples" / "tiago.toml"),
+            "--out",
+            str(tmp_path / "out"),
+        ],
+        capture_output=True,
+        text=True,
+    )
+    assert result.returncode == 2, result.stderr
+    assert "--robot" in result.stderr and "pass it as --config" in result.stderr
+    assert not (tmp_path / "out").exists()

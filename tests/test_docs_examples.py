@@ -269,3 +269,25 @@ def test_robots_md_compares_with_the_paper_robots_urdf():
         assert _close(effort, joint.limit.effort) and _close(
             velocity, joint.limit.velocity
         )
+
+
+def test_summary_top_level_and_sweep_columns_are_documented(robot):
+    """Every top-level key of summary.json in the README, every Parquet column
+    of a sweep row in docs/sweeps.md (per-joint ones as ``name.*``)."""
+    from mobile_pointer.results import summary_document
+    from mobile_pointer.sweeps.metrics import BASE_COLUMNS, METRIC_COLUMNS
+
+    runs = mp.simulate(robot, {"simulation": {"duration": 1.0}}, gains="both")
+    document = summary_document(
+        runs["optimal"].scenario.as_dict(),
+        {name: mp.summarize(run) for name, run in runs.items()},
+    )
+    outputs = _section("## Command line")
+    for key in [*document, "view_errors"]:
+        assert f"`{key}`" in outputs, key
+    for key in document["comparison"]:
+        assert f"`{key}`" in outputs, key
+    sweeps = " ".join((ROOT / "docs" / "sweeps.md").read_text().split())
+    for name, _ in (*BASE_COLUMNS, *METRIC_COLUMNS):
+        shown = f"`{name.split('.')[0]}.*`" if "." in name else f"`{name}`"
+        assert shown in sweeps, name

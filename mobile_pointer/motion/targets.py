@@ -13,7 +13,6 @@ from pathlib import Path
 from typing import NamedTuple, Protocol
 
 import numpy as np
-from scipy.interpolate import CubicSpline
 
 from ..errors import InvalidInputError, require_finite
 from .curve_formulas import orbit_state, velocity_state
@@ -149,11 +148,14 @@ class OrbitTarget:
 
 
 class WaypointTarget:
-    """A target through timed waypoints, joined by a C^2 cubic spline.
+    """A target through timed waypoints, joined by a cubic spline.
 
-    The spline (scipy's ``CubicSpline``, ``bc_type="clamped"``) starts and
-    ends at rest; before the first time and after the last the target stays
-    at its end points.
+    The spline (scipy's ``CubicSpline``, ``bc_type="clamped"``) is C^2
+    between the first and the last time, and starts and ends at rest (zero
+    velocity); before the first time and after the last the target stays at
+    its end points. Its acceleration at the ends is the spline's, not zero,
+    so across the first and last times the motion is C^1 only: the desired
+    arm accelerations (Eq. 6) jump there, and the computed torque with them.
 
     Args:
         times: Waypoint times [s], strictly increasing, at least 2.
@@ -176,12 +178,14 @@ class WaypointTarget:
         for i in range(1, len(self.times)):
             if not self.times[i] > self.times[i - 1]:
                 raise InvalidInputError(
-                    f"waypoints[{i}]",
+                    f"waypoints[{i}][0]",
                     self.times[i],
-                    f"a time after the one before, {self.times[i - 1]:g} s "
+                    f"a time [s] after row {i - 1}'s, {self.times[i - 1]:g} s "
                     "(strictly increasing)",
                 )
         xyz = np.array([_point(f"waypoints[{i}]", p) for i, p in enumerate(points)])
+        from scipy.interpolate import CubicSpline
+
         spline = CubicSpline(self.times, xyz, axis=0, bc_type="clamped")
         self._spline = PiecewiseCubic(spline)
         self._first = TargetState(*xyz[0].tolist())
