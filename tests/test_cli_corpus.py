@@ -164,3 +164,26 @@ def test_a_scenario_given_as_robot_hints_at_config(tmp_path):
     assert result.returncode == 2, result.stderr
     assert "--robot" in result.stderr and "pass it as --config" in result.stderr
     assert not (tmp_path / "out").exists()
+
+
+def test_a_mistyped_robot_never_reads_the_scenario_as_its_config(tmp_path):
+    """``config = "tiagoo"`` in ``tiagoo.toml``: the name is not a file beside it."""
+    scenario = tmp_path / "tiagoo.toml"
+    scenario.write_text('[robot]\nconfig = "tiagoo"\n')
+    result = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "mobile_pointer",
+            "simulate",
+            "--config",
+            str(scenario),
+            "--out",
+            str(tmp_path / "out"),
+        ],
+        capture_output=True,
+        text=True,
+    )
+    assert result.returncode == 2, result.stderr
+    assert result.stderr.count("robot.config = 'tiagoo'") == 1, result.stderr
+    assert "no such file" in result.stderr and "unknown key" not in result.stderr

@@ -149,8 +149,9 @@ def load_spec(name_or_path: str | Path) -> RobotSpec:
         RobotDescriptionError: If the URDF cannot be found.
     """
     path = Path(name_or_path)
-    if not path.suffix and (CONFIGS / f"{name_or_path}.toml").is_file():
-        path = CONFIGS / f"{name_or_path}.toml"
+    bare = not path.suffix and str(path) == path.name  # a name, not a path
+    if bare and (CONFIGS / f"{path.name}.toml").is_file():
+        path = CONFIGS / f"{path.name}.toml"
     where = str(path)
     if not path.exists():
         shipped = sorted(p.stem for p in CONFIGS.glob("*.toml"))
