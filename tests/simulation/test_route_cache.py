@@ -81,14 +81,17 @@ def test_a_long_record_is_thinned_and_its_table_bounded(tmp_path, monkeypatch):
         comments="",
     )
     sizes = []
-    smooth = recorded_route.make_smoothing_spline
+    import scipy.interpolate
+
+    smooth = scipy.interpolate.make_smoothing_spline
 
     def counting(times, values, *args, **kwargs):
         sizes.append(len(times))
         assert times[0] == 0.0 and times[-1] == t[-1]  # the ends are kept
         return smooth(times, values, *args, **kwargs)
 
-    monkeypatch.setattr(recorded_route, "make_smoothing_spline", counting)
+    # (imported where the route is built: patched in scipy's namespace)
+    monkeypatch.setattr(scipy.interpolate, "make_smoothing_spline", counting)
     drive = recorded_route.RecordedDrive(route)
     assert sizes == [recorded_route.MAX_SMOOTHED_RECORDS] * 3
     assert drive.records == count

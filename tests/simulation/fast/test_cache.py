@@ -25,10 +25,17 @@ def test_a_changed_source_gets_a_new_folder(tmp_path, monkeypatch):
         path.write_text("X = 1\n")
     monkeypatch.setattr(cache, "SOURCES", tuple(sources))
     monkeypatch.setattr(cache, "_HERE", tmp_path)
-    first = cache.cache_folder()
-    assert cache.cache_folder() == first
-    sources[1].write_text("X = 2\n")
-    second = cache.cache_folder()
+    # The folder is found once per process; a new process (here: a cleared
+    # cache) sees the edited source.
+    cache.cache_folder.cache_clear()
+    try:
+        first = cache.cache_folder()
+        assert cache.cache_folder() == first
+        sources[1].write_text("X = 2\n")
+        cache.cache_folder.cache_clear()
+        second = cache.cache_folder()
+    finally:
+        cache.cache_folder.cache_clear()  # the real sources again, after
     assert second != first
     assert first.parent == second.parent == tmp_path / "__pycache__"
 
