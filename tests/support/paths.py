@@ -21,6 +21,8 @@ TOLERANCE = {
     "tau_tilt": 1e-7,
     "tau_pan_applied": 1e-7,
     "tau_tilt_applied": 1e-7,
+    "tau_pan_decided": 1e-7,  # the command decided: tau_pan without ticks
+    "tau_tilt_decided": 1e-7,
     "pan_acc": 1e-6,
     "tilt_acc": 1e-6,
 }
