@@ -7,6 +7,7 @@ wheel speeds from the platform's speed and yaw rate.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import re
 import tomllib
@@ -163,7 +164,7 @@ def test_every_example_scenario_is_in_the_readme_and_loads():
             assert load_sweep(path).samples >= 1
             continue
         scenario = mp.load_scenario(path)
-        assert scenario.robot.config in ("paper", "tiago", "pr2")
+        assert scenario.robot.config in ("paper", "tiago", "pr2", "mast/mast.toml")
     for script in sorted((ROOT / "examples").glob("*.py")):
         assert f"examples/{script.name}" in README, script.name
 
@@ -183,13 +184,34 @@ def test_drone_example_as_the_readme_tells_it():
     either |= np.abs(c["pan_des"] - pan_max) < 1e-9
     after = c["t"] >= run.horizon
     text = " ".join(README[README.index("**The drone**") :].split())
+    impacts = [e for e in run.stops.events if e.kind == "impact"]
+    (release,) = [e for e in run.stops.events if e.kind == "release" and e.joint]
+    assert [e.joint for e in impacts] == [1, 0]
+    assert run.stops.time_at_stop.tilt == pytest.approx(release.time - impacts[0].time)
+    told = re.findall(rf"hits its stop at t = ({NUMBER}) s at ({NUMBER}) rad/s", text)
+    assert len(told) == 2
+    for (at, speed), impact in zip(told, impacts, strict=True):
+        assert _close(at, impact.time) and _close(speed, impact.speed), impact
+    assert "one impact each" in text and run.stops.stop_impacts == (1, 1)
+    free = mp.simulate(
+        robot,
+        dataclasses.replace(
+            scenario, arm=dataclasses.replace(scenario.arm, joint_stops=False)
+        ),
+        gains="optimal",
+    )
     quoted = {
         "tilt limit binds from t = ": tilt_bound.min(),
         "released at t = ": tilt_bound.max(),
         "pan limit from t = ": pan_bound.min(),
         "`unreachable_time` = ": either.sum() * step,
-        "overshoots the limit to ": c["pan"].max(),
-        "the tilt likewise reaches ": c["tilt"].max(),
+        "never passes ": c["pan"].max(),
+        "nor the tilt ": c["tilt"].max(),
+        "would have to pull, at t = ": release.time,
+        "`time_at_stop` ": run.stops.time_at_stop.pan,
+        "s pan, ": run.stops.time_at_stop.tilt,
+        "overshot to ": free.columns["pan"].max(),
+        "and the tilt to ": free.columns["tilt"].max(),
         "from t_f on it reaches ": c["line_of_sight_error"][after].max(),
         "rad (RMS ": np.sqrt(np.mean(c["line_of_sight_error"][after] ** 2)),
     }

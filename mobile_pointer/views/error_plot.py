@@ -16,7 +16,7 @@ import numpy as np
 
 from ..simulation import Run
 from ..values import ARM_JOINTS
-from .plot_style import JOINT_LABELS, curves, figure, finish, label, style, tf_line
+from .plot_style import curves, figure, finish, joint_label, label, style, tf_line
 
 __all__ = ["FLOOR", "draw_errors"]
 
@@ -82,7 +82,7 @@ def draw_errors(runs: Mapping[str, Run], horizon: float) -> Any:
         )
         _noise_floors(ax, runs, joint)
         _band(ax, runs, joint, getattr(first.e_max, joint))
-        ax.set_ylabel(f"{JOINT_LABELS[joint]} |error| [rad]")
+        ax.set_ylabel(f"{joint_label(first, joint)} |error| [rad]")
     sight = axes[2]
     sight.set_label("line of sight")
     curves(

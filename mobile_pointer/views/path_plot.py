@@ -11,6 +11,7 @@ from typing import Any
 import numpy as np
 
 from ..simulation import Run
+from .plot_style import figure_note
 
 __all__ = ["SMALL", "draw_path", "target_moves", "target_panel"]
 
@@ -89,7 +90,8 @@ def draw_path(run: Run, target: tuple[float, ...]) -> Any:
     _magnify(fig, ax, c)
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
-    ax.set_title("Platform path (cf. Fig. 4)" + (" and target path" if moving else ""))
+    title = "Platform path" + (" and target path" if moving else "")
+    ax.set_title(title + figure_note(run, 4))
     ax.set_aspect("equal", adjustable="datalim")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8, loc="best")

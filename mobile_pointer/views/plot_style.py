@@ -13,6 +13,7 @@ from typing import Any
 
 import numpy as np
 
+from ..robot import PaperRobot
 from ..simulation import Run
 
 __all__ = [
@@ -20,8 +21,11 @@ __all__ = [
     "Series",
     "curves",
     "figure",
+    "figure_note",
     "finish",
+    "joint_label",
     "limit_lines",
+    "on_paper_robot",
     "tf_line",
 ]
 
@@ -35,9 +39,49 @@ _LABEL = {
     "riccati": "Riccati, infinite t_f",
     "riccati_finite": "Riccati, finite t_f",
 }
-#: The paper's names of the arm joints (its θ2 and θ3).
+#: The paper's names of the arm joints (its θ2 and θ3), on its robot only.
 JOINT_LABELS = {"pan": "pan θ2", "tilt": "tilt θ3"}
 Series = Callable[[Run, str], np.ndarray]
+
+
+def on_paper_robot(run: Run) -> bool:
+    """Whether ``run`` ran on the paper's robot (its symbols and figures apply).
+
+    A run built by hand (no ``robot``) is judged by its ``robot_name``.
+    """
+    if run.robot is None:
+        return run.robot_name == "paper"
+    return isinstance(run.robot, PaperRobot)
+
+
+def joint_label(run: Run, joint: str) -> str:
+    """An arm joint in the robot's own words.
+
+    Args:
+        run: A run (its robot names the joints).
+        joint: ``"pan"`` or ``"tilt"``.
+
+    Returns:
+        ``"pan θ2"`` on the paper's robot; ``"pan (head_1_joint)"``, the
+        URDF's joint, on any other; ``"pan"`` if the run names no robot.
+    """
+    if on_paper_robot(run):
+        return JOINT_LABELS[joint]
+    if run.robot is None:
+        return joint
+    return f"{joint} ({getattr(run.robot.arm_joints, joint)})"
+
+
+def figure_note(run: Run, number: int) -> str:
+    """A title's tail: ``" (cf. Fig. 5)"`` on the paper's robot, else ``" (tiago)"``.
+
+    Args:
+        run: A run.
+        number: The paper's figure that the view redraws.
+    """
+    if on_paper_robot(run):
+        return f" (cf. Fig. {number})"
+    return f" ({run.robot_name})"
 
 
 def style(name: str) -> tuple[str, str]:

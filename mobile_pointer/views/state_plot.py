@@ -13,7 +13,15 @@ from typing import Any
 from ..simulation import Run
 from ..values import ARM_JOINTS
 from .path_plot import target_panel
-from .plot_style import JOINT_LABELS, curves, figure, finish, limit_lines, tf_line
+from .plot_style import (
+    curves,
+    figure,
+    figure_note,
+    finish,
+    joint_label,
+    limit_lines,
+    tf_line,
+)
 
 __all__ = ["draw_states"]
 
@@ -58,8 +66,8 @@ def draw_states(runs: Mapping[str, Run], horizon: float, moving: bool) -> Any:
         _desired(rate, first, f"{joint}_rate_des")
         speed = limits.velocity
         limit_lines(rate, -speed, speed, "URDF velocity limit", "rad/s")
-        angle.set_ylabel(f"{JOINT_LABELS[joint]} [rad]")
-        rate.set_ylabel(f"{JOINT_LABELS[joint]} rate [rad/s]")
+        angle.set_ylabel(f"{joint_label(first, joint)} [rad]")
+        rate.set_ylabel(f"{joint_label(first, joint)} rate [rad/s]")
         for ax in (angle, rate):
             tf_line(ax, horizon)
             ax.grid(alpha=0.3)
@@ -70,4 +78,5 @@ def draw_states(runs: Mapping[str, Run], horizon: float, moving: bool) -> Any:
     for ax in bottom:
         ax.set_xlabel("t [s]")
     joints = [panels[name] for row in layout[:2] for name in row]
-    return finish(fig, joints, "Desired and actual arm angles and rates (cf. Fig. 5)")
+    title = "Desired and actual arm angles and rates" + figure_note(first, 5)
+    return finish(fig, joints, title)

@@ -13,7 +13,16 @@ from typing import Any
 
 from ..simulation import Run
 from ..values import ARM_JOINTS
-from .plot_style import JOINT_LABELS, curves, figure, finish, label, style, tf_line
+from .plot_style import (
+    curves,
+    figure,
+    figure_note,
+    finish,
+    joint_label,
+    label,
+    style,
+    tf_line,
+)
 
 __all__ = ["EARLY", "draw_torques"]
 
@@ -52,7 +61,8 @@ def draw_torques(runs: Mapping[str, Run], horizon: float) -> Any:
     Returns:
         The figure.
     """
-    limits = next(iter(runs.values())).limits
+    first = next(iter(runs.values()))
+    limits = first.limits
     fig = figure((10.5, 6.8))
     axes = fig.subplots(2, 2, width_ratios=(2.0, 1.0))
     for (whole, early), joint in zip(axes, ARM_JOINTS, strict=True):
@@ -90,10 +100,10 @@ def draw_torques(runs: Mapping[str, Run], horizon: float) -> Any:
         early.set_ylim(low - pad, high + pad)  # the limits show if they are near
         early.set_xlim(0.0, EARLY)
         tf_line(whole, horizon)
-        whole.set_ylabel(f"{JOINT_LABELS[joint]} torque [N m]")
+        whole.set_ylabel(f"{joint_label(first, joint)} torque [N m]")
         early.set_ylabel("torque [N m]")
         early.set_title(f"first {EARLY:g} s", fontsize=9)
         for ax in (whole, early):
             ax.set_xlabel("t [s]")
             ax.grid(alpha=0.3)
-    return finish(fig, list(axes.flat), "Arm torques (cf. Fig. 6)")
+    return finish(fig, list(axes.flat), "Arm torques" + figure_note(first, 6))

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import io
 import math
+import tomllib
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
@@ -183,3 +184,48 @@ def test_a_small_path_beside_a_far_target_is_magnified(paper, drone):
     (ix_low, ix_high) = inset.get_xlim()
     assert np.ptp(c["x"]) > 0.5 * (ix_high - ix_low)  # the path fills the inset
     assert not paper[1]["path.png"].axes[0].child_axes  # the paper's needs none
+
+
+def _titles(figures):
+    """Each figure's title: the suptitle, or the single axes' title (path)."""
+    return {
+        name: figure.get_suptitle() or figure.axes[0].get_title()
+        for name, figure in figures.items()
+    }
+
+
+def test_labels_speak_the_robots_language(paper, drone):
+    """θ2, θ3 and the paper's figure numbers on its robot; TIAGo's joints on it."""
+    config = tomllib.loads(
+        (ROOT / "mobile_pointer" / "robot" / "configs" / "tiago.toml").read_text()
+    )
+    pan, tilt = config["pan_joint"], config["tilt_joint"]
+    robot = drone[0]
+    joints = {j.get("name") for j in ET.parse(robot.urdf_path).getroot().iter("joint")}
+    assert {pan, tilt} <= joints  # the config's joints are the URDF's
+    words = {
+        "paper": ({"pan": "pan θ2", "tilt": "tilt θ3"}, paper[1]),
+        "tiago": ({"pan": f"pan ({pan})", "tilt": f"tilt ({tilt})"}, drone[2]),
+    }
+    expected_axes = {
+        "states.png": ("pan", "tilt", "pan rate", "tilt rate"),
+        "torques.png": ("pan", "tilt"),
+        "errors.png": ("pan", "tilt"),
+    }
+    for robot_name, (names, figures) in words.items():
+        for figure, labels in expected_axes.items():
+            axes = _axes(figures[figure])
+            for label in labels:
+                joint = label.split()[0]
+                ylabel = axes[label].get_ylabel()
+                assert ylabel.startswith(names[joint] + " "), (robot_name, ylabel)
+        titles = _titles(figures)
+        numbers = {"path.png": 4, "states.png": 5, "torques.png": 6}
+        for figure, number in numbers.items():
+            on_paper = f"(cf. Fig. {number})" in titles[figure]
+            assert on_paper == (robot_name == "paper"), (robot_name, titles[figure])
+            if robot_name != "paper":
+                assert titles[figure].endswith(f"({robot_name})"), titles[figure]
+        assert "Fig." not in titles["errors.png"]
+        every = " ".join(ax.get_ylabel() for f in figures.values() for ax in f.axes)
+        assert ("θ" in every) == (robot_name == "paper"), every
