@@ -8,14 +8,11 @@ Hosts ``127.0.0.1:PORT`` and ``localhost:PORT`` (403 otherwise: a page on a
 rebinding domain cannot read the scene), accepts a websocket only from a
 page of those origins, and takes its ZMQ commands on a socket file in a
 folder only this user can open (``ipc://``), not on a TCP port. Nothing a
-request carries is printed: meshcat's and tornado's messages are off the
-terminal. Each page is sent its own queue (:class:`~._meshcat.Outbox`) as
-fast as it reads: one that stalls gets each node's latest pose when it reads
-again, one that connects the scene as it now is, and none holds up another.
-Run as ``python -m mobile_pointer.views.server [--web-port P]``: it prints
-``zmq_url=...`` and ``web_url=...`` and stops on SIGTERM or SIGINT.
-:class:`MeshcatServer` runs it for a ``with`` block (SIGTERM, then SIGKILL);
-the server also stops within 0.5 s if its parent dies.
+request carries is printed. Each page has its own queue (:class:`~._meshcat.Outbox`): one
+that stalls gets each node's latest pose when it reads again, and none holds
+up another. ``python -m mobile_pointer.views.server [--web-port P]`` prints
+``zmq_url=...`` and ``web_url=...``; :class:`MeshcatServer` runs it for a
+``with`` block; it stops on SIGTERM, SIGINT or its parent's death.
 """
 
 from __future__ import annotations
