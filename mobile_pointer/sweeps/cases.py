@@ -19,6 +19,7 @@ import numpy as np
 
 from ..errors import InvalidInputError
 from ..scenario import get_dotted, resolve_scenario, set_many
+from .sampling import draw, qmc_design
 from .spec import Axis, SweepSpec
 
 __all__ = ["PROGRESS_CASES", "Case", "case_id", "expand_cases", "flat_inputs"]
@@ -71,25 +72,26 @@ class Case:
     error: str = ""
 
 
-def _draw(axis: Axis, rng: np.random.Generator) -> Any:
-    if axis.kind == "choice":
-        return axis.data[int(rng.integers(len(axis.data)))]
-    first, second = (np.asarray(v, dtype=float) for v in axis.data)
-    if axis.kind == "uniform":
-        value = rng.uniform(first, second)
-    else:
-        value = rng.normal(first, second)
-    return np.asarray(value).tolist()
-
-
 def _settings(spec: SweepSpec) -> Iterator[dict[str, Any]]:
-    """Each case's axis values: grid points in order, ``samples`` draws each."""
+    """Each case's axis values: grid points in order, ``samples`` draws each.
+
+    A sensitivity design gives its own sample (no grid axes).
+    """
+    if spec.design != "random":
+        from .sensitivity import design_settings
+
+        yield from design_settings(spec)
+        return
     rng = np.random.default_rng(spec.seed)
     grid = spec.grid_axes
+    pseudo = tuple(a for a in spec.random_axes if not a.quasi)
+    count = spec.samples if spec.random_axes else 1
+    design = qmc_design(tuple(a for a in spec.axes if a.quasi), count, spec.seed)
     for point in itertools.product(*(a.data for a in grid)):
         values = dict(zip((a.key for a in grid), point, strict=True))
-        for _ in range(spec.samples if spec.random_axes else 1):
-            yield {**values, **{a.key: _draw(a, rng) for a in spec.random_axes}}
+        for sample in range(count):
+            drawn = {a.key: draw(a, rng) for a in pseudo}
+            yield {**values, **drawn, **design[sample]}
 
 
 def expand_cases(

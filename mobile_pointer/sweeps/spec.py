@@ -3,8 +3,11 @@
 Everything is checked before any case runs or any cluster starts: unknown
 keys, axes over keys the scenario does not have (one case is resolved per
 value or range end, so the scenario's own bounds apply), ranges with
-``low > high``, ``samples <= 0`` and a missing base file. The error names the
-sweep file's key, e.g. ``axis[1].uniform``.
+``low > high``, ``samples <= 0`` (not a power of 2 with a ``sobol`` axis or
+a ``saltelli`` design), a design over what it cannot analyse
+(:func:`~mobile_pointer.sweeps.sensitivity.check_design`) and a missing base
+file. The error names the sweep file's key, e.g. ``axis[1].uniform``. The
+axes themselves are parsed in :mod:`~mobile_pointer.sweeps.axes`.
 """
 
 from __future__ import annotations
@@ -16,13 +19,33 @@ from pathlib import Path
 from typing import Any
 
 from ..control import GAIN_SETS, GainSet
-from ..errors import InvalidInputError, ScenarioError, ScenarioFileError, SweepFileError
+from ..errors import ScenarioError, ScenarioFileError, SweepFileError
 from ..files import read_toml
-from ..keys import Bound, Choices, Flag, Integer, Structured, key, resolve_section
-from ..scenario import get_dotted, load_scenario, resolve_scenario, set_dotted
+from ..keys import (
+    Bound,
+    Choice,
+    Choices,
+    Flag,
+    Integer,
+    Structured,
+    Text,
+    key,
+    resolve_section,
+)
+from ..scenario import load_scenario, resolve_scenario
+from .axes import (
+    AXIS_KINDS,
+    MAX_CASES,
+    SAMPLES,
+    SOBOL_SAMPLES,
+    Axis,
+    check_axes,
+    parse_axis,
+)
 
 __all__ = [
     "AXIS_KINDS",
+    "DESIGNS",
     "MAX_CASES",
     "Axis",
     "SweepFile",
@@ -30,30 +53,8 @@ __all__ = [
     "load_sweep",
 ]
 
-#: How an axis gives its values: a grid (``values``) or random draws.
-AXIS_KINDS = ("values", "uniform", "normal", "choice")
-#: Most cases one sweep may hold.
-#: Most cases one sweep may hold: each case is resolved and named before any
-#: runs (about 2 ms and 7 kB each here: 100 000 take 3 minutes and 0.7 GB).
-MAX_CASES = 100_000
-
-
-@dataclass(frozen=True)
-class Axis:
-    """One axis of a sweep.
-
-    Attributes:
-        key: The scenario key, dotted (``"controller.rate"``).
-        kind: One of ``AXIS_KINDS``.
-        data: ``values``/``choice``: the values; ``uniform``: ``(lows,
-            highs)``; ``normal``: ``(means, standard deviations)``.
-    """
-
-    key: str
-    kind: str
-    data: tuple[Any, ...]
-
-    random = property(lambda self: self.kind != "values", doc="Drawn at random.")
+#: How the random axes are sampled: each by its kind, or a sensitivity design.
+DESIGNS = ("random", "saltelli")
 
 
 @dataclass(frozen=True)
@@ -70,6 +71,10 @@ class SweepSpec:
         gains_only: Design the gains without simulating.
         batch: Cases per engine task, or None to choose.
         path: The sweep file.
+        design: ``"random"`` (each random axis drawn by its kind) or
+            ``"saltelli"`` (Saltelli's sample for Sobol' indices, see
+            :mod:`~mobile_pointer.sweeps.sensitivity`).
+        metric: The metric column whose Sobol' indices a design estimates.
     """
 
     base: dict[str, Any]
@@ -81,6 +86,8 @@ class SweepSpec:
     gains_only: bool = False
     batch: int | None = None
     path: str | None = None
+    design: str = "random"
+    metric: str = "worst_error_ratio"
 
     @property
     def identity(self) -> str:
@@ -88,8 +95,10 @@ class SweepSpec:
 
         A sweep folder's rows belong to one identity.
         """
+        extra = {} if self.design == "random" else {"design": self.design}
         text = json.dumps(
             {
+                **extra,
                 "base": self.base,
                 "axes": [[a.key, a.kind, a.data] for a in self.axes],
                 "samples": self.samples,
@@ -109,6 +118,7 @@ class SweepSpec:
             "axes": [a.key for a in self.axes],
             "samples": self.samples,
             "gains": list(self.gains),
+            "design": self.design,
         }
 
     @property
@@ -131,7 +141,7 @@ class SweepFile:
         Structured("a scenario file (relative to the sweep file) or a table"),
         "the scenario every case starts from (default: the paper's)",
     )
-    samples: int = key(1, Integer(Bound(1, MAX_CASES)), "draws per grid point")
+    samples: int = key(1, SAMPLES, "draws per grid point (a design: base samples)")
     seed: int = key(0, Integer(Bound(0, 2**32 - 1)), "seed of the draws")
     gains: tuple[GainSet, ...] = key(
         ("optimal",), Choices(GAIN_SETS), "gain sets; each case runs one"
@@ -141,6 +151,14 @@ class SweepFile:
         0, Integer(Bound(1, 10_000, zero=True)), "cases per engine task (0: choose)"
     )
     axis: Any = key((), Structured("an array of tables [[axis]]"), "the axes")
+    design: str = key(
+        "random", Choice(DESIGNS), "'saltelli': Sobol' indices of `metric`"
+    )
+    metric: str = key(
+        "worst_error_ratio",
+        Text("a numeric metric column", 100, empty=False),
+        "the output a sensitivity design analyses",
+    )
 
 
 def _base(data: dict[str, Any], folder: Path) -> tuple[dict[str, Any], str | None]:
@@ -171,95 +189,6 @@ def _base(data: dict[str, Any], folder: Path) -> tuple[dict[str, Any], str | Non
         ) from None
 
 
-def _check_value(
-    base: dict[str, Any], source: str | None, key: str, value: Any, where: str
-) -> None:
-    """Resolve the base with ``key = value``; a bad value is named by ``where``."""
-    try:
-        resolve_scenario(set_dotted(base, key, value), source)
-    except InvalidInputError as exc:
-        raise SweepFileError(
-            where, value, exc.valid, f"{exc.name}: {exc.detail}".rstrip(": ")
-        ) from None
-
-
-def _pair(axis: dict[str, Any], kind: str, where: str, shape: Any) -> tuple[Any, Any]:
-    """``[lows, highs]`` (uniform) or ``[means, stds]`` (normal), checked."""
-    pair = axis[kind]
-    names = "low, high" if kind == "uniform" else "mean, std"
-    size = len(shape) if isinstance(shape, list) else 0
-    want = f"[{names}], each a list of {size} numbers" if size else f"[{names}]"
-    parts = [p if size else [p] for p in pair] if isinstance(pair, list) else []
-    if len(parts) != 2 or not all(
-        isinstance(p, list)
-        and len(p) == max(size, 1)
-        and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in p)
-        for p in parts
-    ):
-        raise SweepFileError(where, pair, want)
-    lows, highs = parts
-    if kind == "uniform" and any(lo > hi for lo, hi in zip(lows, highs, strict=True)):
-        raise SweepFileError(where, pair, "low <= high in each component", "low > high")
-    if kind == "normal" and any(s < 0 for s in highs):
-        raise SweepFileError(where, pair, "standard deviations >= 0")
-    return pair[0], pair[1]
-
-
-def _axis(index: int, axis: Any, base: dict[str, Any]) -> Axis:
-    where = f"axis[{index}]"
-    if not isinstance(axis, dict):
-        raise SweepFileError(
-            where, axis, "a table with `key` and one of " + ", ".join(AXIS_KINDS)
-        )
-    unknown = sorted(set(axis) - {"key", *AXIS_KINDS})
-    if unknown:
-        raise SweepFileError(
-            f"{where}.{unknown[0]}",
-            axis[unknown[0]],
-            f"a known key; valid here: {['key', *AXIS_KINDS]}",
-            "unknown key",
-        )
-    key = axis.get("key")
-    kinds = [k for k in AXIS_KINDS if k in axis]
-    if not isinstance(key, str) or not key:
-        raise SweepFileError(
-            f"{where}.key", key, "a dotted scenario key, e.g. 'controller.rate'"
-        )
-    if len(kinds) != 1:
-        raise SweepFileError(where, sorted(axis), f"exactly one of {list(AXIS_KINDS)}")
-    found, shape = get_dotted(base, key)
-    if not found or isinstance(shape, dict):
-        raise SweepFileError(
-            f"{where}.key", key, f"a scenario key (not a table); {shape}", "no such key"
-        )
-    kind = kinds[0]
-    if kind in ("values", "choice"):
-        values = axis[kind]
-        if not isinstance(values, list) or not values:
-            raise SweepFileError(
-                f"{where}.{kind}", values, "a non-empty list of values"
-            )
-        return Axis(key, kind, tuple(values))
-    return Axis(key, kind, _pair(axis, kind, f"{where}.{kind}", shape))
-
-
-def _check_axes(
-    axes: tuple[Axis, ...], base: dict[str, Any], source: str | None
-) -> None:
-    """Resolve one case per value (range ends, mean), the other axes at their first.
-
-    Keys that depend on each other (``controller.latency`` needs
-    ``controller.rate > 0``) are so checked together.
-    """
-    for i, axis in enumerate(axes):
-        data = base
-        for other in axes[:i] + axes[i + 1 :]:
-            data = set_dotted(data, other.key, other.data[0])
-        ends = axis.data if axis.kind != "normal" else axis.data[:1]
-        for j, value in enumerate(ends):
-            _check_value(data, source, axis.key, value, f"axis[{i}].{axis.kind}[{j}]")
-
-
 def parse_sweep(
     data: dict[str, Any], folder: Path, path: str | None = None
 ) -> SweepSpec:
@@ -271,16 +200,33 @@ def parse_sweep(
     axes_data = list(top.axis) if isinstance(top.axis, tuple) else top.axis
     if not isinstance(axes_data, list):
         raise SweepFileError("axis", axes_data, "an array of tables [[axis]]")
-    axes = tuple(_axis(i, a, base) for i, a in enumerate(axes_data))
-    _check_axes(axes, base, source)
-    keys = [a.key for a in axes]
-    for i, name in enumerate(keys):
-        if name in keys[:i]:
-            raise SweepFileError(f"axis[{i}].key", name, "a key no other axis varies")
-    spec = SweepSpec(base, source, axes, samples, seed, gains, gains_only, batch, path)
-    count = len(spec.gains) * (samples if spec.random_axes else 1)
-    for axis in spec.grid_axes:
-        count *= len(axis.data)
+    axes = tuple(parse_axis(i, a, base) for i, a in enumerate(axes_data))
+    check_axes(axes, base, source)
+    spec = SweepSpec(
+        base,
+        source,
+        axes,
+        samples,
+        seed,
+        gains,
+        gains_only,
+        batch,
+        path,
+        top.design,
+        top.metric,
+    )
+    if spec.design != "random" or any(a.kind == "sobol" for a in axes):
+        _, reason = SOBOL_SAMPLES.convert(samples)
+        if reason:
+            raise SweepFileError("samples", samples, SOBOL_SAMPLES.describe(), reason)
+    if spec.design != "random":
+        from .sensitivity import check_design  # SALib loads when cases expand
+
+        count = check_design(spec)
+    else:
+        count = len(spec.gains) * (samples if spec.random_axes else 1)
+        for axis in spec.grid_axes:
+            count *= len(axis.data)
     if count > MAX_CASES:
         raise SweepFileError(
             "samples",

@@ -1,4 +1,9 @@
-"""The final summary of a sweep: counts, where the rows are, the worst cases."""
+"""The final summary of a sweep: counts, where the rows are, the worst cases.
+
+With random axes it also holds the failure probability and its Wilson
+interval (:mod:`~mobile_pointer.sweeps.reliability`); with a sensitivity
+design, the Sobol' indices (:mod:`~mobile_pointer.sweeps.sensitivity`).
+"""
 
 from __future__ import annotations
 
@@ -9,9 +14,17 @@ import pyarrow as pa
 
 from .cases import Case
 from .engine import SweepOutcome
+from .reliability import failure_probability
+from .sensitivity import sweep_sensitivity
 from .spec import SweepSpec
 
-__all__ = ["WORST_SHOWN", "sweep_summary", "sweep_text", "worst_cases"]
+__all__ = [
+    "WORST_SHOWN",
+    "sensitivity_lines",
+    "sweep_summary",
+    "sweep_text",
+    "worst_cases",
+]
 
 #: Worst cases listed in the summary.
 WORST_SHOWN = 5
@@ -49,6 +62,7 @@ def sweep_summary(
     failed = sum(1 for r in rows if r["error"])
     met = sum(1 for r in rows if r["tolerance_met_at_tf"])
     met_after = sum(1 for r in rows if r["tolerance_met"])
+    estimated = spec.random_axes and spec.design == "random" and not spec.gains_only
     return {
         "sweep": spec.path,
         "cases": len(index),
@@ -63,6 +77,8 @@ def sweep_summary(
             None if spec.gains_only or not rows else met / len(rows)
         ),
         "tolerance_met_after_tf": None if spec.gains_only else met_after,
+        "failure_probability": failure_probability(rows) if estimated else None,
+        "sensitivity": sweep_sensitivity(spec, table, cases),
         "results": str(outcome.store.folder),
         "workers": outcome.workers,
         "scheduler": outcome.scheduler,
@@ -85,6 +101,15 @@ def sweep_text(document: dict[str, Any]) -> str:
             f"tolerance met at t_f: {document['tolerance_met_at_tf']} of "
             f"{document['stored']} ({document['fraction_tolerance_met_at_tf']:.1%})"
         )
+    chance = document.get("failure_probability")
+    if chance:
+        lines.append(
+            f"failure probability {chance['estimate']:.3g} "
+            f"({chance['failures']} of {chance['cases']}; "
+            f"{chance['confidence_level']:.0%} Wilson interval "
+            f"[{chance['ci_low']:.3g}, {chance['ci_high']:.3g}])"
+        )
+    lines += sensitivity_lines(document.get("sensitivity"))
     for entry in document["worst"]:
         what = (
             entry["error"]
@@ -93,3 +118,19 @@ def sweep_text(document: dict[str, Any]) -> str:
         lines.append(f"  worst: case {entry['case']} ({entry['gains']}): {what}")
     lines += [f"wrote {path}" for path in document["figures"]]
     return "\n".join(lines)
+
+
+def sensitivity_lines(result: dict[str, Any] | None) -> list[str]:
+    """The Sobol' indices for a person (or why they were not estimated)."""
+    if not result:
+        return []
+    if "error" in result:
+        return [f"sensitivity of {result['metric']}: {result['error']}"]
+    level = f"{result['confidence_level']:.0%}"
+    lines = [f"Sobol' indices of {result['metric']} (+- {level} half-widths):"]
+    lines += [
+        f"  {e['input']}: S1 = {e['S1']:.3f} +- {e['S1_conf']:.3f}, "
+        f"ST = {e['ST']:.3f} +- {e['ST_conf']:.3f}"
+        for e in result["indices"]
+    ]
+    return lines

@@ -1,13 +1,13 @@
 """Figures of a sweep: metrics against one axis, heat maps over two, distributions.
 
-* One grid axis: each metric against the axis, with the e_max line (gains
-  only: K_p and K_v against it).
-* Two grid axes: heat maps of the fraction of cases meeting e_max at t_f and
-  of the worst error after t_f (gains only: of K_p and K_v on pan); the cells
-  where some case's error after t_f exceeds its e_max are hatched.
-* Random axes: histogram and empirical CDF of the largest error after t_f,
-  e_max marked, the worst cases listed below
-  (:mod:`~mobile_pointer.views.sweep_distribution`).
+* One grid axis: each metric against the axis, with the e_max line.
+* Two grid axes: heat maps of the fraction meeting e_max at t_f and of the
+  worst error after t_f; cells where some case exceeds its e_max hatched.
+* Random axes: histogram and CDF of the largest error after t_f with the
+  worst cases (:mod:`.sweep_distribution`), and the failure probability
+  against the number of cases (:mod:`.sweep_convergence`).
+* A ``saltelli`` design: the Sobol' indices as bars and CSV
+  (:mod:`.sweep_sensitivity`).
 
 Swept axes are labelled with the key's name and unit
 (:mod:`~mobile_pointer.views.sweep_labels`). Failed cases have no metrics;
@@ -28,9 +28,12 @@ from matplotlib.figure import Figure
 from matplotlib.patches import Patch, Rectangle
 
 from ..sweeps import SweepSpec
+from ..sweeps.sensitivity import sweep_sensitivity, write_sensitivity_csv
 from ..values import ARM_JOINTS
+from .sweep_convergence import convergence_figure
 from .sweep_distribution import distribution_figure, e_max_text, numbers
 from .sweep_labels import key_label
+from .sweep_sensitivity import sensitivity_figure
 
 __all__ = ["OVER_E_MAX", "heat_figure", "one_axis_figure", "save_sweep_figures"]
 
@@ -179,7 +182,11 @@ def _mark_over(
 def save_sweep_figures(
     spec: SweepSpec, table: pa.Table, folder: str | Path
 ) -> list[Path]:
-    """Write the sweep's figures into ``folder``; returns their paths."""
+    """Write the sweep's figures into ``folder``; returns their paths.
+
+    A ``saltelli`` sweep also writes ``sweep_sensitivity.csv`` (its indices),
+    listed with the figures; not if the analysis was refused.
+    """
     folder = Path(folder)
     if table.num_rows == 0:
         return []
@@ -191,7 +198,13 @@ def save_sweep_figures(
         figures.append((heat_figure(spec, table), "sweep_heatmap.png"))
     if spec.random_axes and not spec.gains_only:
         figures.append((distribution_figure(spec, table), "sweep_distribution.png"))
+        if spec.design == "random":
+            figures.append((convergence_figure(table), "sweep_convergence.png"))
     written = []
+    result = sweep_sensitivity(spec, table)
+    if result is not None and "indices" in result:
+        figures.append((sensitivity_figure(result), "sweep_sensitivity.png"))
+        written.append(write_sensitivity_csv(result, folder / "sweep_sensitivity.csv"))
     for figure, name in figures:
         figure.savefig(folder / name, dpi=110)
         written.append(folder / name)

@@ -113,6 +113,12 @@ def _only(figures: list[Figure]) -> Figure:
     return figures[0]
 
 
+def _distribution(figures: list[Figure]) -> Figure:
+    """A random sweep's first figure (the convergence figure follows it)."""
+    assert len(figures) == 2
+    return figures[0]
+
+
 def _unit(spec_field) -> str:
     return spec_field.metadata["spec"].bound.unit
 
@@ -136,7 +142,7 @@ def test_monte_carlo_texts_inside_and_axes_use_the_height(tmp_path, drawn, monke
     with warnings.catch_warnings(record=True) as caught:  # checked last
         warnings.simplefilter("always")
         save_sweep_figures(spec, table, tmp_path)
-    figure = _only(drawn)
+    figure = _distribution(drawn)
     texts = _drawn_texts(figure, monkeypatch)
     renderer = _render(figure)
     page = figure.bbox
@@ -171,7 +177,8 @@ def test_histogram_counts_every_case(tmp_path, drawn):
     spec = _sweep("sweep_monte_carlo.toml", samples=8)
     table = _table(spec, lambda inputs: (0.001, next(errors)))
     save_sweep_figures(spec, table, tmp_path)
-    histogram = next(ax for ax in _only(drawn).axes if ax.get_ylabel() == "cases")
+    figure = _distribution(drawn)
+    histogram = next(ax for ax in figure.axes if ax.get_ylabel() == "cases")
     assert sum(p.get_height() for p in histogram.patches) == table.num_rows
 
 
