@@ -10,9 +10,8 @@ page of those origins, and takes its ZMQ commands on a socket file in a
 folder only this user can open (``ipc://``), not on a TCP port. Nothing a
 request carries is printed. Each page has its own queue
 (:class:`~._meshcat.Outbox`): one that stalls gets each node's latest pose
-when it reads again, and none holds up another. ``python -m
-mobile_pointer.views.server [--web-port P]`` prints ``zmq_url=...`` and
-``web_url=...``; :class:`MeshcatServer` runs it for a ``with`` block; it
+when it reads again, and none holds up another. :class:`MeshcatServer`
+runs it (``python -m mobile_pointer.views.server``) for a ``with`` block; it
 stops on SIGTERM, SIGINT or its parent's death.
 """
 
