@@ -14,7 +14,10 @@ core when ``--core`` is given, all in this process:
   tables, integration, the 1001 output rows, the summary's passes);
 - the Riccati run (stiff: its evaluation count is set by the pole at -99.9);
 - cost against duration on a path that keeps turning (10 to 1000 s);
-- the first fast run in a fresh process (numba's cache loaded, not compiled).
+- the first fast run in a fresh process (numba's cache loaded, not compiled);
+- the real heads (issue 23) beside the paper robot: per evaluation, 10-s
+  runs per second and RK45-fast against RK45 for ``examples/tiago.toml`` and
+  ``examples/pr2.toml`` (``--heads`` runs this part alone).
 """
 
 from __future__ import annotations
@@ -152,6 +155,41 @@ def fresh_process() -> dict:
     return {"import_s": imports, "first_fast_run_s": first, "second_fast_run_s": second}
 
 
+def heads(paper: mp.Robot) -> dict:
+    """TIAGo and PR2 (their examples, 10 s) next to the paper run, fast."""
+    out: dict = {"paper": per_run(paper, _scenario("RK45-fast"), "optimal", 15)}
+    out["paper"]["bare"] = bare_calls(paper)
+    for name in ("tiago", "pr2"):
+        example = mp.load_scenario(ROOT / "examples" / f"{name}.toml")
+        robot = mp.load_robot(example.robot.config)
+        runs = {}
+        for method in ("RK45", "RK45-fast"):
+            data = example.as_dict()
+            data["simulation"]["method"] = method
+            scenario = mp.load_scenario(data)
+            runs[method] = PointingSimulation(robot, scenario).run("optimal")
+            out[f"{name} {method}"] = per_run(
+                robot, scenario, "optimal", 15 if method == "RK45-fast" else 3
+            )
+        out[f"{name} RK45-fast"]["bare"] = bare_calls(robot)
+        out[f"{name} RK45-fast"]["ratio_to_paper"] = (
+            out[f"{name} RK45-fast"]["per_evaluation_us"]
+            / out["paper"]["per_evaluation_us"]
+        )
+        reference, fast = runs["RK45"], runs["RK45-fast"]
+        out[f"{name} agreement"] = {
+            column: float(
+                np.max(np.abs(fast.columns[column] - reference.columns[column]))
+            )
+            for column in ("pan", "tilt", "pan_des", "tilt_des", "tau_pan", "tau_tilt")
+        }
+    # The paper run again: the machine's load drifts.
+    again = per_run(paper, _scenario("RK45-fast"), "optimal", 15)
+    if again["per_evaluation_us"] < out["paper"]["per_evaluation_us"]:
+        out["paper"].update(again)
+    return out
+
+
 def measure(robot: mp.Robot) -> dict:
     """Everything above, as a dict (JSON-ready)."""
     bare = bare_calls(robot)
@@ -184,6 +222,7 @@ def measure(robot: mp.Robot) -> dict:
         "orbit_target_fast": moving,
         "duration_fast": durations(robot),
         "fresh_process": fresh_process(),
+        "heads": heads(robot),
     }
 
 
@@ -191,9 +230,18 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--core", type=int, default=None, help="pin to this core")
     parser.add_argument("--out", default=str(ROOT / "benchmarks" / "fast_path.json"))
+    parser.add_argument("--heads", action="store_true", help="the real heads only")
     args = parser.parse_args()
     if args.core is not None:
         os.sched_setaffinity(0, {args.core})
+    if args.heads:
+        results = {
+            "core": args.core,
+            "timestamp": time.strftime("%Y-%m-%d %H:%M"),
+            "heads": heads(mp.load_robot()),
+        }
+        print(json.dumps(results, indent=2))
+        return
     results = {
         "core": args.core,
         "timestamp": time.strftime("%Y-%m-%d %H:%M"),

@@ -32,7 +32,7 @@ HEADER = (
     "pan_rate_des tilt_rate_des pan_acc_des tilt_acc_des tau_pan tau_tilt "
     "pan_error tilt_error pan_acc tilt_acc pan_measured tilt_measured "
     "tau_pan_applied tau_tilt_applied target_x target_y target_z "
-    "tau_pan_decided tau_tilt_decided line_of_sight_error"
+    "tau_pan_decided tau_tilt_decided pan_at_stop tilt_at_stop line_of_sight_error"
 ).split()
 # Table 3 (K_p, K_v), as printed.
 TABLE_3 = {

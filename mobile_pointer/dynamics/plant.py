@@ -32,6 +32,7 @@ class PrescribedPlatformPlant:
         self.data = self.model.createData()
         self._q = np.zeros(self.model.nq)
         self._tau = np.zeros(self.model.nv)
+        self._home = np.zeros(5)
 
     def arm_acceleration(
         self,
@@ -75,3 +76,25 @@ class PrescribedPlatformPlant:
             free[3] + pan[0] * f0 + pan[1] * f1 + pan[2] * f2,
             free[4] + tilt[0] * f0 + tilt[1] * f1 + tilt[2] * f2,
         )
+
+    def arm_mass(self, pan: float, tilt: float) -> tuple[float, float, float]:
+        """The arm block of the plant's mass matrix: ``(M_pp, M_pt, M_tt)``.
+
+        With the platform's motion prescribed, the arm's equation is
+        ``M_aa q_a'' + M_ap a_p + h_a = tau`` (``docs/derivations.md``, joint
+        stops): ``M_aa`` is the mass the stops' impulses and reactions act
+        on. It depends on pan and tilt only (the platform's pose moves the
+        whole arm rigidly), so the platform is put at the origin.
+
+        Args:
+            pan: Pan [rad].
+            tilt: Tilt [rad].
+
+        Returns:
+            ``(M_pan_pan, M_pan_tilt, M_tilt_tilt)`` [kg m^2].
+        """
+        home = self._home
+        home[3], home[4] = pan, tilt
+        qp = self.configuration(home, self._q)
+        mass = pin.crba(self.model, self.data, qp)  # upper triangle filled
+        return float(mass[3, 3]), float(mass[3, 4]), float(mass[4, 4])

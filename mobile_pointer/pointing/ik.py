@@ -61,6 +61,10 @@ class Pointing(Protocol):
         """The desired arm trajectory at the platform's state."""
         ...
 
+    def reset(self) -> None:
+        """Forget the branch followed so far (before a run, or a resampling)."""
+        ...
+
 
 class PointingIK:
     """Desired pan and tilt towards a target, fixed or moving (Eq. 6, corrected).
@@ -88,6 +92,9 @@ class PointingIK:
             target = FixedTarget(values)
         self.target: TargetTrajectory = target
         self.pivot_height = require_finite("pivot_height", pivot_height)
+
+    def reset(self) -> None:
+        """Nothing to forget: the closed form (Eq. 6) has no state."""
 
     def reference(self, platform: PlatformState) -> PointingReference:
         """The desired arm trajectory at the platform's state.

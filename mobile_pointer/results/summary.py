@@ -48,6 +48,10 @@ class RunSummary:
             none, None if that is the last sample).
         tolerance_met: |e| <= e_max at every sample from t_f on, both joints.
         unreachable_time: How long the target was out of the joint ranges [s].
+        time_at_stop: How long each joint was held at a stop [s].
+        stop_impacts: How many times each joint hit a stop.
+        max_impact_speed: Each joint's largest rate at an impact [rad/s] (0
+            without impacts).
         max_line_of_sight_error_after_tf: Largest angle between the pointing
             axis and the line to the target from t_f on [rad] (None: no sample).
         rms_line_of_sight_error_after_tf: Its RMS from t_f on [rad].
@@ -77,6 +81,9 @@ class RunSummary:
     settling_time: Joints[float | None]
     tolerance_met: bool
     unreachable_time: float
+    time_at_stop: Joints[float]
+    stop_impacts: Joints[int]
+    max_impact_speed: Joints[float]
     max_line_of_sight_error_after_tf: float | None
     rms_line_of_sight_error_after_tf: float | None
     platform: PlatformDemands
@@ -192,6 +199,9 @@ def summarize(run: Run) -> RunSummary:
             bool(np.all(late_errors(j) <= getattr(run.e_max, j))) for j in ARM_JOINTS
         ),
         unreachable_time=run.unreachable_time,
+        time_at_stop=run.stops.time_at_stop,
+        stop_impacts=run.stops.stop_impacts,
+        max_impact_speed=run.stops.max_impact_speed,
         max_line_of_sight_error_after_tf=(
             float(np.max(sight[after])) if after.any() else None
         ),

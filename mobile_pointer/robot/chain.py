@@ -98,6 +98,38 @@ class PointingChain:
         self._frame_translation = target.placement.translation.copy()
         self._axis = np.asarray(axis, dtype=float) / np.linalg.norm(axis)
 
+    def head_geometry(self) -> tuple[float, ...]:
+        """The head's chain as plain floats, for its pointing IK.
+
+        Returns:
+            45 floats: the pan joint's placement on the platform (rotation
+            row-major, translation), its unit axis, the tilt joint's
+            placement on the pan link and unit axis, the pointing frame's
+            placement on the tilt link and its unit pointing axis
+            (``pointing.head_formulas.head_chain`` packs them).
+
+        Raises:
+            RobotDescriptionError: Unless pan and tilt are revolute and the
+                frame rides on the tilt joint.
+        """
+        pan, tilt = self._joints[3], self._joints[4]
+        if not (pan.revolute and tilt.revolute) or self._parent != 5:
+            raise RobotDescriptionError(
+                "pointing_frame", "needs revolute pan and tilt, the frame on tilt"
+            )
+        parts = (
+            pan.rotation,
+            pan.translation,
+            pan.direction,
+            tilt.rotation,
+            tilt.translation,
+            tilt.direction,
+            self._frame_rotation,
+            self._frame_translation,
+            self._axis,
+        )
+        return tuple(float(v) for part in parts for v in np.ravel(part))
+
     def rays(self, configurations: np.ndarray) -> Rays:
         """The frame's origin and pointing axis for each configuration.
 

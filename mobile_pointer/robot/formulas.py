@@ -18,10 +18,12 @@ def write_configuration(
     """Write the paper's layout of Pinocchio's configuration into ``out``.
 
     The continuous heading and pan joints are ``(cos, sin)`` pairs, so ``out``
-    holds ``(x, y, cos heading, sin heading, cos pan, sin pan, tilt)``.
+    holds ``(x, y, cos heading, sin heading, cos pan, sin pan, tilt)``; a
+    real head's pan with limits is one angle, ``out`` then 6 floats ``(x, y,
+    cos heading, sin heading, pan, tilt)``.
 
     Args:
-        out: An array of 7 floats (written in place).
+        out: An array of 7 floats, or 6 (written in place).
         x: World x [m].
         y: World y [m].
         heading: Platform heading [rad].
@@ -32,6 +34,10 @@ def write_configuration(
     out[1] = y
     out[2] = math.cos(heading)
     out[3] = math.sin(heading)
+    if len(out) == 6:
+        out[4] = pan
+        out[5] = tilt
+        return
     out[4] = math.cos(pan)
     out[5] = math.sin(pan)
     out[6] = tilt

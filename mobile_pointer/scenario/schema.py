@@ -19,7 +19,7 @@ from typing import Any, Literal, Protocol, get_args
 from ..choices import GAIN_CHOICES, GainChoice
 from ..control import GAIN_SETS, GainSet
 from ..dynamics import DYNAMICS_METHODS, DynamicsMethod
-from ..keys import Bound, Choice, Real, Reals, key
+from ..keys import Bound, Choice, Flag, Real, Reals, key
 from ..motion import MAX_TIME, PlatformTrajectory, TargetTrajectory
 from ..motion.tables import MAX_TABLE_BYTES
 from ..values import ARM_JOINTS
@@ -89,18 +89,23 @@ class Wheels(Protocol):
 
 @dataclass(frozen=True)
 class ArmConfig:
-    """``[arm]``: the arm's initial state and the controller's model."""
+    """``[arm]``: the arm's initial state, the controller's model, the stops."""
 
     initial_position: tuple[float, ...] = key(
         (0.0, 0.0),
         Reals(_INITIAL_ANGLE, ARM_JOINTS),
-        "pan and tilt at t = 0 [rad], each within 4 pi (two turns: more is degrees)",
+        "pan and tilt at t = 0 [rad]",
     )
     initial_velocity: tuple[float, ...] = key(
         (0.0, 0.0), Reals(_ARM_RATE, ARM_JOINTS), "pan and tilt rates at t = 0 [rad/s]"
     )
     controller_model: DynamicsMethod = key(
         "pinocchio", Choice(DYNAMICS_METHODS), "the controller's M_M and h_M"
+    )
+    joint_stops: bool = key(
+        True,
+        Flag(),
+        "the URDF's position limits are inelastic stops of the plant (false: none)",
     )
 
 

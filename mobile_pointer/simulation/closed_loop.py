@@ -24,6 +24,7 @@ from ..motion import PlatformState, PlatformTrajectory, motion_in_world
 from ..pointing import Pointing, PointingReference, wrap_angle
 from ..values import Joints
 from .samples import HeldCommand, LoopSample
+from .stops import held_accelerations
 
 __all__ = ["ClosedLoop", "Disturbance", "saturate_pair"]
 
@@ -71,6 +72,10 @@ class ClosedLoop:
         self._ad = np.zeros(3)
         self._qd_offset = 0.0
         self.last_time = 0.0
+        #: The joints held at a stop (joint -> +1 upper, -1 lower): the
+        #: plant's mode (:mod:`.hybrid` sets it), and their reactions [N m].
+        self.locked: dict[int, float] = {}
+        self.reaction = (0.0, 0.0)
 
     def sample(
         self, t: float, state: np.ndarray, held: HeldCommand | None = None
@@ -102,6 +107,8 @@ class ClosedLoop:
         pan_acc, tilt_acc = self.plant.arm_acceleration(
             q, v, a, (applied_pan, applied_tilt)
         )
+        if self.locked:
+            pan_acc, tilt_acc = self._held(pan, tilt, pan_acc, tilt_acc)
         target = self.pointing.target.at(t)
         return LoopSample(
             p.x,
@@ -164,6 +171,14 @@ class ClosedLoop:
         ad[2] += acceleration
         return qd, vd, ad
 
+    def _held(
+        self, pan: float, tilt: float, pan_acc: float, tilt_acc: float
+    ) -> tuple[float, float]:
+        """The accelerations with the locked joints held (Eqs. S2-S3)."""
+        mass = self.plant.arm_mass(pan, tilt)
+        acc, self.reaction = held_accelerations(mass, (pan_acc, tilt_acc), self.locked)
+        return acc
+
     def plant_rhs(
         self, t: float, state: np.ndarray, torque: tuple[float, float]
     ) -> tuple[float, float, float, float]:
@@ -178,6 +193,8 @@ class ClosedLoop:
         if self.disturbance is not None:
             q, v, a = self._disturbed(t)
         pan_acc, tilt_acc = self.plant.arm_acceleration(q, v, a, torque)
+        if self.locked:
+            pan_acc, tilt_acc = self._held(pan, tilt, pan_acc, tilt_acc)
         return pan_rate, tilt_rate, pan_acc, tilt_acc
 
     def rhs(self, t: float, state: np.ndarray) -> tuple[float, float, float, float]:
@@ -192,6 +209,8 @@ class ClosedLoop:
         if self.disturbance is not None:
             q, v, a = self._disturbed(t)
         pan_acc, tilt_acc = self.plant.arm_acceleration(q, v, a, torque)
+        if self.locked:
+            pan_acc, tilt_acc = self._held(pan, tilt, pan_acc, tilt_acc)
         return pan_rate, tilt_rate, pan_acc, tilt_acc
 
 

@@ -6,12 +6,14 @@ torque, which (saturated if limited) is held until the next tick. Each
 interval ``[t_k, t_k+1]`` is one Dormand-Prince integration with that
 constant torque, so the integrator never steps across a torque jump: the
 result is the held-torque solution to the tolerances, and reproducible.
+A joint reaching its stop within an interval splits it at the event
+(:mod:`.hybrid`); the joints held at a stop stay held across ticks unless
+the new torque pulls them off.
 """
 
 from __future__ import annotations
 
 import math
-from typing import Any
 
 import numpy as np
 
@@ -19,7 +21,10 @@ from ..control import DiscreteController
 from ..errors import UnstableLoopError
 from .closed_loop import ClosedLoop, HeldCommand, saturate_pair
 from .conditions import Sensors
+from .hybrid import HybridPlant
 from .run import uniform_times
+from .segments import Segments
+from .stops import JointStops
 
 __all__ = [
     "DIVERGED_RATE",
@@ -40,12 +45,16 @@ class DiscreteTrajectory:
         ticks: Controller tick times [s].
         held: The command held from each tick on.
         rhs_evaluations: Right-hand-side evaluations, all intervals.
+        segments: The state's pieces (one per interval, split at the stops'
+            events).
+        hybrid: The plant with its stops (their record).
     """
 
-    def __init__(self, ticks: np.ndarray) -> None:
+    def __init__(self, ticks: np.ndarray, hybrid: HybridPlant) -> None:
         self.ticks = ticks
         self.held: list[HeldCommand] = []
-        self._segments: list[Any] = []
+        self.hybrid = hybrid
+        self.segments: Segments = hybrid.segments
         self.rhs_evaluations = 0
 
     def _index(self, t: float) -> int:
@@ -53,8 +62,8 @@ class DiscreteTrajectory:
 
     def state(self, t: float) -> np.ndarray:
         """``(pan, tilt, pan_rate, tilt_rate)`` at time t [s]."""
-        k = min(max(self._index(t), 0), len(self._segments) - 1)
-        return self._segments[k](t)
+        segments = self.segments
+        return segments.solutions[int(segments.index(t))](t)
 
     def held_at(self, t: float) -> HeldCommand:
         """The command in force at time t [s] (the last tick's at or before)."""
@@ -76,6 +85,7 @@ def run_discrete(
     x0: list[float],
     rtol: float,
     atol: float,
+    stops: JointStops | None = None,
 ) -> DiscreteTrajectory:
     """Integrate the loop with the controller running at ``rate`` [Hz].
 
@@ -88,6 +98,7 @@ def run_discrete(
         x0: Initial ``(pan, tilt, pan_rate, tilt_rate)``.
         rtol: Dormand-Prince relative tolerance.
         atol: Absolute tolerance.
+        stops: The joints' stops (None: none, ``arm.joint_stops = false``).
 
     Returns:
         The piecewise trajectory.
@@ -95,10 +106,9 @@ def run_discrete(
     Raises:
         UnstableLoopError: If an arm rate passes ``DIVERGED_RATE``.
     """
-    from scipy.integrate import solve_ivp
-
     ticks = uniform_times(duration, rate)
-    out = DiscreteTrajectory(ticks)
+    hybrid = HybridPlant(loop, stops)
+    out = DiscreteTrajectory(ticks, hybrid)
     controller.reset()
     state = np.array(x0, dtype=float)
     limits = loop.torque_limits
@@ -111,28 +121,25 @@ def run_discrete(
             HeldCommand(command.tau_pan, command.tau_tilt, measured.pan, measured.tilt)
         )
         t1 = float(ticks[k + 1]) if k + 1 < len(ticks) else duration
-        if t1 <= t0 and out._segments:
+        if t1 <= t0 and out.segments.starts:
             break
         t1 = max(t1, math.nextafter(float(t0), math.inf))
         torque = (command.tau_pan, command.tau_tilt)
         if limits is not None:
             torque = saturate_pair(*torque, limits)
-        solution = solve_ivp(
+        if k == 0:
+            hybrid.start(float(t0), state, loop.plant_rhs, (torque,))
+        state = hybrid.integrate(
             loop.plant_rhs,
             (float(t0), t1),
             state,
+            (torque,),
+            first_step=t1 - float(t0),
             method="RK45",
             rtol=rtol,
             atol=atol,
-            dense_output=True,
-            args=(torque,),
-            first_step=t1 - float(t0),
         )
-        if not solution.success:
-            raise RuntimeError(f"integration failed: {solution.message}")
-        out._segments.append(solution.sol)
-        out.rhs_evaluations += int(solution.nfev)
-        state = solution.y[:, -1]
+        out.rhs_evaluations = hybrid.evaluations
         if not np.all(np.abs(state[2:]) < DIVERGED_RATE):
             raise unstable_loop(rate, t1, controller.latency_ticks)
     return out

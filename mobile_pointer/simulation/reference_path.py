@@ -3,8 +3,10 @@
 :class:`~mobile_pointer.simulation.closed_loop.ClosedLoop` (CRBA + RNEA for
 the computed torque, ABA + M^-1 for the plant) as ``solve_ivp``'s
 right-hand side (``simulation.method`` RK45, Radau or LSODA), or the
-discrete controller between ticks (:mod:`.piecewise`); then each output
-row evaluated on the loop at its time from the dense output.
+discrete controller between ticks (:mod:`.piecewise`), the plant held at
+its joint stops between events (:mod:`.hybrid`); then each output row
+evaluated on the loop at its time from the dense output, in the mode
+(free or held) of its time.
 """
 
 from __future__ import annotations
@@ -20,10 +22,13 @@ from ..control import DiscreteController, GainSchedule, controller_for_law
 from ..errors import PointingSingularityError
 from .closed_loop import ClosedLoop
 from .conditions import Sensors
+from .hybrid import HybridPlant
 from .parts import LoopParts
 from .piecewise import run_discrete
 from .run import PanAxisCrossingError
-from .samples import HeldCommand, Sampled, sampled_run
+from .samples import HeldCommand, LoopSample, Sampled, sampled_run
+from .segments import Segments
+from .stops import JointStops
 
 __all__ = ["ReferencePath"]
 
@@ -42,8 +47,6 @@ class ReferencePath:
         Raises:
             RuntimeError: Besides the protocol's errors, if scipy fails.
         """
-        from scipy.integrate import solve_ivp
-
         sc = parts.scenario
         law = controller_for_law(sc.controller.law, parts.controller_dynamics, schedule)
         loop = ClosedLoop(
@@ -58,15 +61,17 @@ class ReferencePath:
         duration = sc.simulation.duration
         x0 = [*sc.arm.initial_position, *sc.arm.initial_velocity]
         rate = sc.controller.rate
+        parts.pointing.reset()  # no branch carried over from another run
         start = time.perf_counter()
         held: Callable[[float], HeldCommand | None] = _no_hold
         decided = None
-        dense: Any
+        stops = JointStops.of(parts.limits) if sc.arm.joint_stops else None
+        dense: Callable[..., np.ndarray]
         try:
             if rate > 0.0:
                 ticks = math.ceil(sc.controller.latency * rate - 1e-9)
                 discrete = DiscreteController(parts.pointing, law, parts.limits, ticks)
-                dense = run_discrete(
+                trajectory = run_discrete(
                     loop,
                     discrete,
                     Sensors(sc.sensors),
@@ -75,33 +80,40 @@ class ReferencePath:
                     x0,
                     sc.simulation.rtol,
                     sc.simulation.atol,
+                    stops,
                 )
-                held, nfev = dense.held_at, dense.rhs_evaluations
+                held, nfev = trajectory.held_at, trajectory.rhs_evaluations
+                hybrid, dense = trajectory.hybrid, trajectory
                 decided = np.array(discrete.decided, dtype=float)
             else:
-                solution = solve_ivp(
+                hybrid = HybridPlant(loop, stops)
+                y0 = np.array(x0, dtype=float)
+                hybrid.start(0.0, y0, loop.rhs, ())
+                hybrid.integrate(
                     loop.rhs,
                     (0.0, duration),
-                    x0,
+                    y0,
                     method=sc.simulation.method,
                     rtol=sc.simulation.rtol,
                     atol=sc.simulation.atol,
-                    dense_output=True,
                 )
-                if not solution.success:
-                    raise RuntimeError(f"integration failed: {solution.message}")
-                dense, nfev = solution.sol, int(solution.nfev)
+                dense, nfev = hybrid.segments, hybrid.evaluations
         except PointingSingularityError as exc:
             raise PanAxisCrossingError(loop.last_time) from exc
         wall_time = time.perf_counter() - start
-        states = dense(times)
         tf = sc.gains.horizon
+        segments = hybrid.segments
+        # The rows and t_f in time order, the IK's branch followed from t = 0
+        # (a real head's IK keeps its last solution: not the integrator's).
+        every = np.append(times, tf)
+        states = dense(every)
+        sampled: list[Any] = [None] * every.size
+        parts.pointing.reset()
         try:
-            rows = [
-                loop.sample(float(t), states[:, k], held(t))
-                for k, t in enumerate(times)
-            ]
-            at_tf = loop.sample(tf, dense(tf), held(tf))
+            for k in np.argsort(every, kind="stable"):
+                t = float(every[k])
+                sampled[k] = _sampled(loop, segments, t, states[:, k], held(t))
+            rows, at_tf = sampled[:-1], sampled[-1]
         except PointingSingularityError as exc:
             raise PanAxisCrossingError(loop.last_time) from exc
         robot = parts.robot
@@ -114,7 +126,21 @@ class ReferencePath:
             wall_time,
             dense,
             decided,
+            segments.at_stop(times),
+            hybrid.record(duration),
         )
+
+
+def _sampled(
+    loop: ClosedLoop,
+    segments: Segments,
+    t: float,
+    state: np.ndarray,
+    held: HeldCommand | None,
+) -> LoopSample[float]:
+    """The loop at time t [s], in the plant's mode (free or held) then."""
+    loop.locked = segments.mode_at(t)
+    return loop.sample(t, state, held)
 
 
 def _no_hold(t: float) -> None:

@@ -16,6 +16,7 @@ from ..motion import PlatformDemands
 from ..robot import JointLimits, Robot
 from ..scenario import Scenario
 from ..values import Joints
+from .stops import StopRecord
 
 __all__ = ["PanAxisCrossingError", "Run", "uniform_times"]
 
@@ -67,6 +68,8 @@ class Run:
             a ticking controller's torque is held between ticks.
         scenario: The resolved scenario it ran (None if built by hand).
         robot: The robot it ran on (None if built by hand).
+        stops: What the joint stops did (``arm.joint_stops``): time held,
+            impacts, impact speeds.
     """
 
     name: GainSet
@@ -88,3 +91,4 @@ class Run:
     controller_rate: float = 0.0
     scenario: Scenario | None = field(default=None, repr=False, compare=False)
     robot: Robot | None = field(default=None, repr=False, compare=False)
+    stops: StopRecord = field(default_factory=StopRecord)

@@ -203,6 +203,7 @@ class PointingSimulation:
             controller_rate=sc.controller.rate,
             scenario=sc,
             robot=self.robot,
+            stops=sampled.stops,
         )
 
 

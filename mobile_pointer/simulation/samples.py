@@ -15,6 +15,7 @@ from typing import Any, Generic, NamedTuple, TypeVar
 import numpy as np
 
 from ..motion import PlatformDemands, peak_demands
+from .stops import StopRecord
 
 __all__ = [
     "COLUMN",
@@ -110,7 +111,8 @@ COLUMN: LoopSample[int] = LoopSample._make(range(len(LoopSample._fields)))
 #: and ``tau_tilt_decided`` are what a ticking controller decided at its last
 #: tick, before its latency: ``tau_pan`` is the command in force (decided
 #: ``latency`` earlier); without latency, and in continuous control, they
-#: are equal.
+#: are equal. ``pan_at_stop`` and ``tilt_at_stop`` are 1.0 where the joint is
+#: held at a stop (``docs/derivations.md``, "Joint stops"), else 0.0.
 CSV_COLUMNS: tuple[str, ...] = (
     "t",
     *(
@@ -120,6 +122,8 @@ CSV_COLUMNS: tuple[str, ...] = (
     ),
     "tau_pan_decided",
     "tau_tilt_decided",
+    "pan_at_stop",
+    "tilt_at_stop",
     "line_of_sight_error",
 )
 
@@ -152,6 +156,7 @@ class Sampled(NamedTuple):
         dense: ``t -> (pan, tilt, pan_rate, tilt_rate)`` at any time.
         unreachable_samples: Output samples with the target out of range.
         platform: The platform's demands.
+        stops: What the joint stops did.
     """
 
     columns: dict[str, np.ndarray]
@@ -161,6 +166,7 @@ class Sampled(NamedTuple):
     dense: Callable[[Any], np.ndarray]
     unreachable_samples: int
     platform: PlatformDemands
+    stops: StopRecord = StopRecord()
 
 
 def sampled_run(
@@ -172,6 +178,8 @@ def sampled_run(
     wall_time_s: float,
     dense: Callable[[Any], np.ndarray],
     decided: np.ndarray | None = None,
+    at_stop: np.ndarray | None = None,
+    stops: StopRecord | None = None,
 ) -> Sampled:
     """A path's rows as the run's columns, demands and time out of reach.
 
@@ -186,6 +194,9 @@ def sampled_run(
         decided: A ticking controller's decisions, ``(t, tau_pan,
             tau_tilt)`` per tick (``DiscreteController.decided``); None in
             continuous control (the decision is the command).
+        at_stop: 1.0 where pan, tilt is held at a stop, shape (n, 2); None:
+            never (the compiled path, which runs only where no stop binds).
+        stops: The stops' record (None: none reached).
     """
     columns = {name: rows[:, k] for k, name in enumerate(LoopSample._fields)}
     columns["t"] = times
@@ -197,6 +208,8 @@ def sampled_run(
         tick = np.clip(tick, 0, len(decided) - 1)
         columns["tau_pan_decided"] = decided[tick, 1]
         columns["tau_tilt_decided"] = decided[tick, 2]
+    held = np.zeros((times.size, 2)) if at_stop is None else at_stop
+    columns["pan_at_stop"], columns["tilt_at_stop"] = held[:, 0], held[:, 1]
     demands = peak_demands(
         columns["speed"],
         columns["yaw_rate"],
@@ -212,4 +225,5 @@ def sampled_run(
         dense,
         int(np.count_nonzero(columns["reached"] == 0.0)),
         demands,
+        StopRecord() if stops is None else stops,
     )

@@ -30,6 +30,8 @@ _PER_JOINT = (
     "applied_peak_torque",
     "saturated_fraction",
     "settling_time",
+    "time_at_stop",
+    "max_impact_speed",
     "e_max",
     "kp",
     "kv",
@@ -44,6 +46,7 @@ BASE_COLUMNS: tuple[tuple[str, pa.DataType], ...] = (
 #: ``max |e| after t_f / e_max`` of the two joints (<= 1: tolerance met).
 METRIC_COLUMNS: tuple[tuple[str, pa.DataType], ...] = (
     *((f"{m}.{j}", pa.float64()) for m in _PER_JOINT for j in ARM_JOINTS),
+    *((f"stop_impacts.{j}", pa.int64()) for j in ARM_JOINTS),
     ("max_error_after_tf", pa.float64()),
     ("worst_error_ratio", pa.float64()),
     ("unreachable_time", pa.float64()),
@@ -70,6 +73,9 @@ def case_row(summary: RunSummary) -> dict[str, Any]:
             ("applied_peak_torque", summary.applied_peak_torque),
             ("saturated_fraction", summary.saturated_fraction),
             ("settling_time", summary.settling_time),
+            ("time_at_stop", summary.time_at_stop),
+            ("max_impact_speed", summary.max_impact_speed),
+            ("stop_impacts", summary.stop_impacts),
             ("e_max", summary.e_max),
         ):
             row[f"{name}.{joint}"] = values[k]

@@ -1,5 +1,5 @@
-"""The general pointing IK: Newton's method on Pinocchio's kinematics, for the
-paper robot (equal to the closed form), TIAGo and PR2 (offset axes)."""
+"""The general pointing IK (closed form or Newton's method on the head's chain),
+for the paper robot (equal to Eq. 6's closed form), TIAGo and PR2 (offset axes)."""
 
 from __future__ import annotations
 
@@ -12,6 +12,8 @@ from hypothesis import strategies as st
 
 import mobile_pointer as mp
 from mobile_pointer.motion import ConstantVelocityTarget, OrbitTarget, PlatformState
+from mobile_pointer.pointing.head_chain_formulas import head_target
+from mobile_pointer.pointing.head_formulas import head_newton
 from mobile_pointer.pointing.head_ik import HeadPointingIK
 from mobile_pointer.robot.head import load_head_robot
 
@@ -118,6 +120,10 @@ def test_newton_started_on_the_away_branch_turns_round(name):
     state = PlatformState(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
     ik = HeadPointingIK(robot, target)
     pan, tilt = ik.solve(state, target)[3:5].tolist()
-    q = np.array([0.0, 0.0, 0.0, pan + math.pi, -tilt])
-    assert ik._newton(q, target)
+    seen, _, _ = head_target(
+        ik.chain, (*target, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0), (0.0,) * 7
+    )
+    ok, pan, tilt = head_newton(ik.chain, seen, pan + math.pi, -tilt)
+    assert ok
+    q = np.array([0.0, 0.0, 0.0, pan, tilt])
     assert _axis_error(robot, q, target) < 1e-9

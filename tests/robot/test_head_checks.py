@@ -36,8 +36,8 @@ def _pointing_error(robot: mp.Robot, target: np.ndarray, q: np.ndarray) -> float
     pose = pin.SE3(robot.frame_in_world(q))
     axis = pose.rotation @ robot.pointing_axis
     to_target = target - pose.translation
-    cosine = axis @ to_target / np.linalg.norm(to_target)
-    return math.acos(min(1.0, cosine))
+    # atan2, not acos: acos(1 - 1 ulp) is 2e-8, above the tests' 1e-9.
+    return math.atan2(np.linalg.norm(np.cross(axis, to_target)), axis @ to_target)
 
 
 def test_a_tilt_joint_beside_the_pan_joint_is_refused(tmp_path):

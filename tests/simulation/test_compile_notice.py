@@ -32,7 +32,9 @@ def test_a_cold_compile_says_so_with_progress(tmp_path, monkeypatch, caplog):
 
 def test_a_warm_cache_is_silent(tmp_path, monkeypatch, caplog):
     monkeypatch.setattr(cache, "_announced", False)
-    (tmp_path / "kernels.run-42.py311.nbi").write_bytes(b"")
+    nested = tmp_path / "fast_0123abcd"  # where numba puts its index files
+    nested.mkdir()
+    (nested / "kernels.run-42.py311.nbi").write_bytes(b"")
     caplog.set_level(logging.WARNING, logger="mobile_pointer")
     with cache.compile_notice(tmp_path):
         pass
@@ -55,3 +57,9 @@ def test_the_fast_run_is_wrapped(robot, tmp_path, monkeypatch, caplog):
     caplog.clear()
     mp.simulate(robot, {"simulation": {"duration": 1.0}})  # the reference path
     assert _messages(caplog) == []
+
+
+def test_the_real_cache_is_warm_after_a_run(robot):
+    """After a compiled run, the folder numba wrote counts as warm."""
+    mp.simulate(robot, {"simulation": {"method": "RK45-fast", "duration": 1.0}})
+    assert not cache.is_cold(cache.cache_folder())

@@ -76,7 +76,9 @@ def test_moving_targets_are_the_reference_runs(robot, kind):
 
 
 CONDITIONS = {
-    "payload": {"model_error": {"payload_mass": 1.5}},
+    # the uncompensated payload sags the tilt 0.25 rad past its lower stop:
+    # compared without stops (with them RK45-fast refuses, test_joint_stops)
+    "payload": {"model_error": {"payload_mass": 1.5}, "arm": {"joint_stops": False}},
     "scaled model": {
         "model_error": {"mass_scale": [1.2, 0.8], "inertia_scale": [1.1, 0.9]}
     },
@@ -143,14 +145,6 @@ def test_an_unstable_rate_is_refused_alike_on_both_paths(robot, method):
         mp.simulate(robot, scenario)
     assert info.value.name == "controller.rate"
     assert "rad/s at t = " in str(info.value)
-
-
-def test_a_real_head_is_refused(robot):
-    scenario = mp.load_scenario({"simulation": {"method": "RK45-fast"}})
-    with pytest.raises(mp.ScenarioError) as info:
-        mp.simulate(mp.load_robot("tiago"), scenario)
-    assert info.value.name == "simulation.method"
-    assert "a real head" in str(info.value)
 
 
 def test_a_waypoint_route_is_the_reference_run(robot):

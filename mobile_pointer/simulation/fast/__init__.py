@@ -1,8 +1,9 @@
 """The fast path (``simulation.method = "RK45-fast"``): the loop compiled.
 
 :mod:`.jit` registers the package's formulas with numba (they are compiled,
-not re-typed); :mod:`.tables` packs a run's motion, target and gains into
-arrays; :mod:`.motion` and :mod:`.kernels` evaluate the loop from them;
+not re-typed); :mod:`.tables` packs a run's motion, target, gains and a
+real head's chain into arrays; :mod:`.motion` and :mod:`.kernels` evaluate
+the loop from them;
 :mod:`.dp5` runs scipy's Dormand-Prince 5(4) around it and :mod:`.rows`
 samples the output; :mod:`.layout` names the arrays shared with Pinocchio
 and the codes; :mod:`.driver` makes the Pinocchio calls in between;

@@ -43,6 +43,8 @@ SOURCES = (
         for layer in ("robot", "motion", "pointing", "control")
     ),
     _PACKAGE / "motion" / "curve_formulas.py",
+    _PACKAGE / "pointing" / "head_chain_formulas.py",
+    _PACKAGE / "pointing" / "head_formulas.py",
     _HERE.parent / "samples.py",  # COLUMN
     _HERE.parent / "piecewise.py",  # DIVERGED_RATE
 )
@@ -97,7 +99,7 @@ _announced = False
 
 def is_cold(folder: Path) -> bool:
     """Whether numba has cached nothing in ``folder`` yet (a first run)."""
-    return not any(folder.glob("*.nbi"))
+    return not any(folder.rglob("*.nbi"))  # numba nests them a level down
 
 
 @contextlib.contextmanager

@@ -15,7 +15,6 @@ from collections.abc import Callable
 from ...control import GainSchedule
 from ...dynamics import PinocchioArmDynamics
 from ...keys import leaf_keys
-from ...robot import PaperRobot
 from ...scenario import Scenario
 from ..parts import LoopParts
 
@@ -33,15 +32,6 @@ def covered(parts: LoopParts, schedule: GainSchedule) -> str | None:
 def not_the_loops(parts: LoopParts, schedule: GainSchedule) -> str | None:
     """The key is not the loop's (the recording reads it): nothing to cover."""
     return None
-
-
-def _paper_robot(parts: LoopParts, schedule: GainSchedule) -> str | None:
-    if isinstance(parts.robot, PaperRobot):
-        return None
-    return (
-        f"{parts.robot.name}'s head, a real head whose IK is Newton's method on "
-        "Pinocchio's kinematics"
-    )
 
 
 def _continuous(parts: LoopParts) -> bool:
@@ -77,7 +67,7 @@ def _keys(*names: str, check: Check = covered) -> dict[str, Check]:
 
 #: Every scenario key, with the compiled loop's decision for it.
 COVERAGE: dict[str, Check] = {
-    "robot.config": _paper_robot,
+    "robot.config": covered,  # a real head's IK compiled from its chain
     **_keys(
         "target.kind",
         "target.position",
@@ -104,6 +94,9 @@ COVERAGE: dict[str, Check] = {
         "platform.max_side_slip",
     ),
     **_keys("arm.initial_position", "arm.initial_velocity"),
+    # Stops are checked after the run (``path.FastPath``): a run in which a
+    # joint goes beyond one is refused; where none binds, the loop is the same.
+    "arm.joint_stops": covered,
     "arm.controller_model": _controller_model,
     **_keys(
         "gains.horizon",

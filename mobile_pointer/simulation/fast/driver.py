@@ -66,10 +66,10 @@ class FastLoop:
         self.model = model
         self.plant_model = model if plant_model is None else plant_model
         for m in (model, self.plant_model):
-            if (m.nq, m.nv) != (7, 5):
+            if m.nq not in (6, 7) or m.nv != 5:
                 raise ValueError(
-                    f"the fast path takes the paper's layout (nq 7, nv 5), "
-                    f"not nq {m.nq}, nv {m.nv}"
+                    f"the fast path takes the paper's layout (nq 7, or 6 for a "
+                    f"pan with limits; nv 5), not nq {m.nq}, nv {m.nv}"
                 )
         self.controller = model.createData()
         self.plant = self.plant_model.createData()
@@ -198,6 +198,7 @@ class FastLoop:
         rnea, crba = pin.rnea, pin.crba
         held_rows = np.zeros((0, 4)) if held is None else np.asarray(held, dtype=float)
         ref = loop_ref(table, arrays)
+        arrays.scratch[SLOT.has_previous] = 0.0  # a head's IK: from t = 0 again
         for _ in sample(
             np.asarray(times, dtype=float), solution.steps, ref, rows, held_rows
         ):

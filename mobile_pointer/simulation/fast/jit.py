@@ -21,6 +21,7 @@ from ...control import formulas as control_formulas
 from ...motion import curve_formulas
 from ...motion import formulas as motion_formulas
 from ...pointing import formulas as pointing_formulas
+from ...pointing import head_chain_formulas, head_formulas
 from ...robot import formulas as robot_formulas
 
 __all__ = ["FORMULAS"]
@@ -31,6 +32,8 @@ FORMULAS: tuple[ModuleType, ...] = (
     motion_formulas,
     curve_formulas,
     pointing_formulas,
+    head_chain_formulas,
+    head_formulas,
     control_formulas,
 )
 

@@ -1,7 +1,8 @@
 """The closed loop at one instant, compiled: everything but the Pinocchio calls.
 
 :func:`prepare` evaluates, from the run's tables, the platform and the target
-(:mod:`.motion`), the pointing IK (Eq. 6 corrected), its clamp to the joint
+(:mod:`.motion`), the pointing IK (Eq. 6 corrected, or a real head's from its
+chain: ``pointing.head_formulas``), its clamp to the joint
 range and Eq. 20's commanded accelerations (the formulas of the pointing and
 control layers, compiled), and leaves Pinocchio's inputs in place. The caller
 then runs one RNEA for the computed torque (Eqs. 18, 20: ``M_M v + h_M`` is
@@ -22,6 +23,7 @@ from ...pointing.formulas import (
     pointing_reference,
     wrap_angle,
 )
+from ...pointing.head_formulas import head_reference
 from ...robot.formulas import write_configuration
 from ..samples import COLUMN
 from .layout import PROGRESS, SLOT, Status
@@ -103,19 +105,47 @@ def prepare(t, y, ref):
     table, arrays = ref.table, ref.arrays
     q, v, a, sample = arrays.q, arrays.v, arrays.a, arrays.sample
     lim, gains, pivot_height = table.limits, table.gains, table.pivot_height
-    target_table = table.target
+    target_table, head, scratch = table.target, table.head, arrays.scratch
     pan, tilt, pan_rate, tilt_rate = y[0], y[1], y[2], y[3]
     platform = _plant_inputs(t, y, table, arrays)
     x, yy, heading, speed, yaw_rate, acc, yaw_acc = platform
     target = target_state(t, target_table)
     sample[COLUMN.target_x], sample[COLUMN.target_y] = target[0], target[1]
     sample[COLUMN.target_z] = target[2]
-    rho, pan_des, tilt_des, pan_rate_des, tilt_rate_des, pan_acc_des, tilt_acc_des = (
-        pointing_reference(target, platform, pivot_height)
-    )
-    if rho < MIN_HORIZONTAL_DISTANCE:
-        arrays.progress[PROGRESS.status] = Status.ON_PAN_AXIS.value
-        return False
+    if head.shape[0] > 0:  # a real head: its IK (closed form or Newton)
+        (
+            solved,
+            pan_des,
+            tilt_des,
+            pan_rate_des,
+            tilt_rate_des,
+            pan_acc_des,
+            tilt_acc_des,
+        ) = head_reference(
+            head,
+            target,
+            platform,
+            scratch[SLOT.previous_pan],
+            scratch[SLOT.previous_tilt],
+            scratch[SLOT.has_previous] > 0.0,
+        )
+        if solved > 0.0:
+            scratch[SLOT.previous_pan] = pan_des
+            scratch[SLOT.previous_tilt] = tilt_des
+            scratch[SLOT.has_previous] = 1.0
+    else:
+        (
+            rho,
+            pan_des,
+            tilt_des,
+            pan_rate_des,
+            tilt_rate_des,
+            pan_acc_des,
+            tilt_acc_des,
+        ) = pointing_reference(target, platform, pivot_height)
+        if rho < MIN_HORIZONTAL_DISTANCE:
+            arrays.progress[PROGRESS.status] = Status.ON_PAN_AXIS.value
+            return False
     # clamp_reference: outside the range, hold the nearer limit.
     reached = lim[0] <= pan_des <= lim[1] and lim[2] <= tilt_des <= lim[3]
     sample[COLUMN.reached] = 1.0 if reached else 0.0

@@ -96,12 +96,18 @@ class Scratch(NamedTuple, Generic[T]):
         heading_offset: The yaw disturbance's heading offset [rad].
         held_pan: The held (applied) pan torque between ticks [N m].
         held_tilt: The held tilt torque [N m].
+        previous_pan: A real head's last IK solution [rad] (its branch).
+        previous_tilt: Its tilt [rad].
+        has_previous: 1.0 once there is one.
     """
 
     time: T
     heading_offset: T
     held_pan: T
     held_tilt: T
+    previous_pan: T
+    previous_tilt: T
+    has_previous: T
 
 
 #: The scratch array's slots.

@@ -15,13 +15,15 @@ import numpy as np
 from ...control import DiscreteController, GainSchedule, controller_for_law
 from ...dynamics import PinocchioArmDynamics
 from ...errors import PointingSingularityError, ScenarioError
+from ...pointing import HeadPointingIK
 from ...robot import PaperRobot
 from ..closed_loop import saturate_pair
 from ..conditions import Sensors
 from ..parts import LoopParts
 from ..piecewise import unstable_loop
 from ..run import PanAxisCrossingError, uniform_times
-from ..samples import HeldCommand, Sampled, sampled_run
+from ..samples import COLUMN, HeldCommand, Sampled, sampled_run
+from ..stops import require_within_stops
 from .cache import cache_folder, compile_notice
 from .coverage import uncovered
 from .driver import DivergedError, FastLoop
@@ -40,8 +42,8 @@ class FastPath:
             raise ScenarioError(
                 "simulation.method",
                 parts.scenario.simulation.method,
-                "'RK45', 'Radau' or 'LSODA' here: 'RK45-fast' covers the paper's "
-                "robot, with computed torque on a Pinocchio model and constant "
+                "'RK45', 'Radau' or 'LSODA' here: 'RK45-fast' covers every robot, "
+                "with computed torque on a Pinocchio model and constant "
                 "gains, or with any law, model and gains at a controller rate",
                 f"it does not cover {lacking}",
             )
@@ -62,11 +64,13 @@ class FastPath:
     ) -> Sampled:
         sc = parts.scenario
         robot = parts.robot
-        assert isinstance(robot, PaperRobot)  # require_covered refuses the others
+        # A real head's IK from its chain; the paper robot's Eq. 6.
+        pointing = parts.pointing
+        head = pointing.chain if isinstance(pointing, HeadPointingIK) else None
         table = loop_table(
             parts.platform,
             parts.target,
-            robot.pivot_height,
+            robot.pivot_height if isinstance(robot, PaperRobot) else 0.0,
             schedule.at(0.0),
             parts.limits,
             parts.torque_limits,
@@ -74,6 +78,7 @@ class FastPath:
                 sc.disturbance.yaw_acceleration,
                 2.0 * math.pi * sc.disturbance.yaw_frequency,
             ),
+            head,
         )
         dynamics = parts.controller_dynamics
         plant_model = parts.plant.model
@@ -109,10 +114,16 @@ class FastPath:
                 sc.controller.rate, exc.time, tick.controller.latency_ticks
             ) from None
         wall_time = time.perf_counter() - start
+        # The rows and t_f in time order, a real head's IK branch followed
+        # from t = 0 (as on the reference path).
+        order = np.argsort(sample_times, kind="stable")
         held = None
         if tick is not None and ticks is not None:
-            held = tick.held_at(ticks, sample_times)
-        rows = loop.sample(table, solution, sample_times, held)
+            held = tick.held_at(ticks, sample_times[order])
+        rows = np.empty((sample_times.size, len(COLUMN)))
+        rows[order] = loop.sample(table, solution, sample_times[order], held)
+        angles = (solution.steps[:, 2:4], rows[:, [COLUMN.pan, COLUMN.tilt]])
+        require_within_stops(parts, np.concatenate(angles))  # no stops here yet
         return sampled_run(
             times,
             rows[:-1],

@@ -10,6 +10,7 @@ formulas without calling back into Python.
 from __future__ import annotations
 
 import functools
+from collections.abc import Sequence
 from typing import NamedTuple
 
 import numpy as np
@@ -139,6 +140,9 @@ class LoopTable(NamedTuple):
         torque_limits: ``(pan, tilt)`` effort limits [N m] (inf: none).
         disturbance: The plant's yaw disturbance ``(A [rad/s^2], w
             [rad/s])`` (A = 0: none).
+        head: A real head's chain (``pointing.head_formulas``, its IK in
+            the loop), or empty: the paper robot's closed form (Eq. 6) with
+            ``pivot_height``.
     """
 
     platform: PlatformTable
@@ -148,6 +152,7 @@ class LoopTable(NamedTuple):
     limits: np.ndarray
     torque_limits: np.ndarray
     disturbance: np.ndarray
+    head: np.ndarray
 
 
 def _spline(spline: PiecewiseCubic | None) -> tuple[np.ndarray, np.ndarray]:
@@ -268,6 +273,7 @@ def loop_table(
     limits: ArmRange,
     torque_limits: Joints[float] | None = None,
     disturbance: tuple[float, float] = (0.0, 1.0),
+    head: Sequence[float] | None = None,
 ) -> LoopTable:
     """All the compiled loop's constants for one run.
 
@@ -281,6 +287,8 @@ def loop_table(
             saturates (None: never).
         disturbance: ``(A, w)`` of the plant's yaw disturbance ``A cos(w t)``
             [rad/s^2, rad/s] (A = 0: none).
+        head: A real head's chain (``HeadPointingIK.chain``), whose IK the
+            loop then evaluates (None: Eq. 6 with ``pivot_height``).
     """
     return LoopTable(
         platform_table(platform),
@@ -295,6 +303,7 @@ def loop_table(
         ),
         np.array(torque_limits or (np.inf, np.inf), dtype=float),
         np.array(disturbance, dtype=float),
+        np.array(() if head is None else head, dtype=float),
     )
 
 
