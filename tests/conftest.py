@@ -23,3 +23,14 @@ def default_path(params: mp.RobotParameters) -> mp.PlatformTrajectory:
     return mp.PlatformTrajectory(
         WheelDrive(mp.default_wheel_speed_profile(), params.wheel_radius, params.track)
     )
+
+
+@pytest.fixture
+def no_run(monkeypatch):
+    """Make any simulation fail the test: the checks must come first."""
+    import mobile_pointer.simulation
+
+    def refuse(*args, **kwargs):
+        raise AssertionError("the simulation started")
+
+    monkeypatch.setattr(mobile_pointer.simulation, "PointingSimulation", refuse)

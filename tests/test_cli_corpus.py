@@ -10,34 +10,14 @@ import sys
 from pathlib import Path
 
 import pytest
+from support.cli import HUGE, refusal
 
-import mobile_pointer.simulation
 from mobile_pointer.cli import main
 from mobile_pointer.robot.spec import CONFIGS
 
+_error = refusal
+
 ROOT = Path(__file__).resolve().parents[1]
-
-HUGE = "1" + "0" * 400  # an integer beyond the float range
-
-
-@pytest.fixture
-def no_run(monkeypatch):
-    """Make any simulation fail the test: the checks must come first."""
-
-    def refuse(*args, **kwargs):
-        raise AssertionError("the simulation started")
-
-    monkeypatch.setattr(mobile_pointer.simulation, "PointingSimulation", refuse)
-
-
-def _error(capsys, *argv):
-    code = main(list(argv))
-    err = capsys.readouterr().err
-    assert code == 2, err
-    assert err.startswith("mobile-pointer: error: ")
-    assert "Traceback" not in err
-    assert len(err) < 1500  # nothing of a huge input is echoed
-    return err
 
 
 def _simulate_error(capsys, tmp_path, text):

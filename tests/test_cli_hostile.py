@@ -9,30 +9,11 @@ import sys
 import time
 
 import pytest
+from support.cli import HUGE, refusal
 
-import mobile_pointer.simulation
 from mobile_pointer.cli import main
 
-HUGE = "1" + "0" * 400  # an integer beyond the float range
-
-
-@pytest.fixture
-def no_run(monkeypatch):
-    """Make any simulation fail the test: the checks must come first."""
-
-    def refuse(*args, **kwargs):
-        raise AssertionError("the simulation started")
-
-    monkeypatch.setattr(mobile_pointer.simulation, "PointingSimulation", refuse)
-
-
-def _error(capsys, *argv):
-    code = main(list(argv))
-    err = capsys.readouterr().err
-    assert code == 2, err
-    assert err.startswith("mobile-pointer: error: ")
-    assert "Traceback" not in err
-    return err
+_error = refusal
 
 
 @pytest.mark.parametrize("command", ["simulate", "gains"])

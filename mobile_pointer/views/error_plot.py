@@ -16,7 +16,16 @@ import numpy as np
 
 from ..simulation import Run
 from ..values import ARM_JOINTS
-from .plot_style import curves, figure, finish, joint_label, label, style, tf_line
+from .plot_style import (
+    curves,
+    figure,
+    finish,
+    joint_label,
+    label,
+    level_note,
+    style,
+    tf_line,
+)
 
 __all__ = ["FLOOR", "draw_errors"]
 
@@ -42,15 +51,7 @@ def _noise_floors(ax: Any, runs: Mapping[str, Run], joint: str) -> None:
 def _band(ax: Any, runs: Mapping[str, Run], joint: str, e_max: float) -> None:
     """The admissible band (|e| <= e_max) and the integrator's floor."""
     ax.axhline(e_max, color="tab:purple", lw=1, label="admissible e_max")
-    ax.annotate(
-        f"e_max {e_max:g} rad",
-        xy=(0.995, e_max),
-        xycoords=("axes fraction", "data"),
-        ha="right",
-        va="bottom",
-        fontsize=7,
-        color="tab:purple",
-    )
+    level_note(ax, e_max, f"e_max {e_max:g} rad", color="tab:purple")
     ax.axhspan(FLOOR, e_max, color="tab:purple", alpha=0.07)
     floor = max(getattr(r.integration_tolerance, joint) for r in runs.values())
     # Below it the error is the integrator's, not the controller's.

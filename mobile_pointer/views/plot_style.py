@@ -24,6 +24,7 @@ __all__ = [
     "figure_note",
     "finish",
     "joint_label",
+    "level_note",
     "limit_lines",
     "on_paper_robot",
     "tf_line",
@@ -134,6 +135,21 @@ def tf_line(ax: Any, horizon: float) -> None:
     ax.axvline(horizon, color="0.4", lw=0.8, ls="-.", label=f"t_f = {horizon:g} s")
 
 
+def level_note(
+    ax: Any, value: float, text: str, color: str = "0.25", below: bool = False
+) -> None:
+    """A small label at the right end of a horizontal line at ``value``."""
+    ax.annotate(
+        text,
+        xy=(0.995, value),
+        xycoords=("axes fraction", "data"),
+        ha="right",
+        va="top" if below else "bottom",
+        fontsize=7,
+        color=color,
+    )
+
+
 def limit_lines(ax: Any, low: float, high: float, what: str, unit: str) -> None:
     """A joint limit pair: lines in view, a note at the edge when off scale.
 
@@ -157,15 +173,7 @@ def limit_lines(ax: Any, low: float, high: float, what: str, unit: str) -> None:
             continue
         if y_low - span <= value <= y_high + span:
             ax.axhline(value, color="k", lw=1, ls=(0, (5, 3)), label=f"{what}s")
-            ax.annotate(
-                f"{value:.4g} {unit}",
-                xy=(0.995, value),
-                xycoords=("axes fraction", "data"),
-                ha="right",
-                va="bottom" if edge == "top" else "top",
-                fontsize=7,
-                color="0.25",
-            )
+            level_note(ax, value, f"{value:.4g} {unit}", below=edge == "bottom")
         else:
             off_scale.append(f"{value:.4g}")
     if off_scale:  # named above the axes, clear of the curves

@@ -20,6 +20,7 @@ from .plot_style import (
     finish,
     joint_label,
     label,
+    level_note,
     style,
     tf_line,
 )
@@ -88,15 +89,7 @@ def draw_torques(runs: Mapping[str, Run], horizon: float) -> Any:
                     ls=(0, (5, 3)),
                     label="URDF effort limits",
                 )
-        whole.annotate(
-            f"±{effort:g} N m",
-            xy=(0.995, effort),
-            xycoords=("axes fraction", "data"),
-            ha="right",
-            va="bottom",
-            fontsize=7,
-            color="0.25",
-        )
+        level_note(whole, effort, f"±{effort:g} N m")
         early.set_ylim(low - pad, high + pad)  # the limits show if they are near
         early.set_xlim(0.0, EARLY)
         tf_line(whole, horizon)
