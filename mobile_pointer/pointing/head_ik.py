@@ -32,7 +32,7 @@ _make_reference = PointingReference._make
 
 
 def head_chain_of(robot: Robot) -> tuple[float, ...]:
-    """The robot's head chain (``head_formulas.HEAD_SIZE`` floats)."""
+    """The robot's head chain (``head_chain_formulas.HEAD_SIZE`` floats)."""
     chain = PointingChain(robot.model, robot.pointing_frame, robot.pointing_axis)
     return head_chain(chain.head_geometry())
 

@@ -64,8 +64,6 @@ class Run:
             desired angles clamped to them) [s]: the duration times the share
             of output samples out of reach.
         robot_name: The robot's name (for the views' labels).
-        controller_rate: The controller's tick rate [Hz] (0: continuous);
-            a ticking controller's torque is held between ticks.
         scenario: The resolved scenario it ran (None if built by hand).
         robot: The robot it ran on (None if built by hand).
         stops: What the joint stops did (``arm.joint_stops``): time held,
@@ -88,7 +86,14 @@ class Run:
     integration_tolerance: Joints[float]
     platform: PlatformDemands
     robot_name: str = "paper"
-    controller_rate: float = 0.0
     scenario: Scenario | None = field(default=None, repr=False, compare=False)
     robot: Robot | None = field(default=None, repr=False, compare=False)
     stops: StopRecord = field(default_factory=StopRecord)
+
+    @property
+    def controller_rate(self) -> float:
+        """The controller's tick rate [Hz] (0: continuous, or no scenario).
+
+        A ticking controller's torque is held between ticks.
+        """
+        return 0.0 if self.scenario is None else self.scenario.controller.rate

@@ -200,7 +200,6 @@ class PointingSimulation:
             ),
             platform=sampled.platform,
             robot_name=self.robot.name,
-            controller_rate=sc.controller.rate,
             scenario=sc,
             robot=self.robot,
             stops=sampled.stops,
