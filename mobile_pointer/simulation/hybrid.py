@@ -19,24 +19,23 @@ from typing import Any
 
 import numpy as np
 
-from ..values import Joints
+from ..dynamics.stop_formulas import contact_depth
 from .closed_loop import ClosedLoop
 from .segments import Segments
 from .stops import (
     IMPACT_SPEED,
+    MAX_STOP_EVENTS,
     RELEASE_TOLERANCE,
     JointStops,
+    StopChatterError,
     StopEvent,
     StopRecord,
     holding,
     impact_rates,
+    stop_record,
 )
 
-__all__ = ["MAX_STOP_EVENTS", "HybridPlant"]
-
-#: Most impacts and releases in one run: more is a joint chattering on its
-#: stop (a model or a loop to look at), and the run stops.
-MAX_STOP_EVENTS = 10_000
+__all__ = ["HybridPlant"]
 
 Rhs = Callable[..., Any]
 
@@ -55,6 +54,7 @@ class HybridPlant:
         self.segments = Segments()
         self.events: list[StopEvent] = []
         self.evaluations = 0  # right-hand sides outside the solver's count
+        self.depth = 0.0  # the contact events' depth past the stop [rad]
         loop.locked = {}
 
     def start(self, t: float, y: np.ndarray, fun: Rhs, args: tuple[Any, ...]) -> None:
@@ -89,12 +89,14 @@ class HybridPlant:
             **options: ``solve_ivp``'s method, rtol, atol.
 
         Raises:
-            RuntimeError: If scipy fails, or the joints chatter on a stop
-                (more than ``MAX_STOP_EVENTS``).
+            RuntimeError: If scipy fails.
+            StopChatterError: If the joints chatter on a stop (more than
+                ``MAX_STOP_EVENTS`` events).
         """
         from scipy.integrate import solve_ivp
 
         t, t1 = span
+        self.depth = contact_depth(float(options["atol"]))
         y = np.array(y0, dtype=float)
         if self.stops is not None:
             self._settle(t, y, fun, args, None)
@@ -122,28 +124,14 @@ class HybridPlant:
             k = next(k for k, at in enumerate(solution.t_events) if at.size)
             self._switch(t, y, events[k][1], fun, args)
             if len(self.events) > MAX_STOP_EVENTS:
-                raise RuntimeError(
-                    f"the joints chatter on their stops: {MAX_STOP_EVENTS} impacts "
-                    f"and releases by t = {t:.6g} s"
-                )
+                raise StopChatterError(t)
             if t >= t1:
                 return y
             first_step = None if first_step is None else t1 - t
 
     def record(self, end: float) -> StopRecord:
         """The stops' metrics of the run up to ``end`` [s]."""
-        impacts = [e for e in self.events if e.kind == "impact"]
-        return StopRecord(
-            self.segments.time_at_stop(end),
-            Joints(*(sum(e.joint == j for e in impacts) for j in (0, 1))),
-            Joints(
-                *(
-                    max((e.speed for e in impacts if e.joint == j), default=0.0)
-                    for j in (0, 1)
-                )
-            ),
-            tuple(self.events),
-        )
+        return stop_record(self.events, self.segments.time_at_stop(end))
 
     def _events(self, fun: Rhs, args: tuple[Any, ...]) -> list[tuple[Any, tuple]]:
         """The mode's events, each with ``(joint, side, limit)``."""
@@ -156,7 +144,8 @@ class HybridPlant:
                 out.append((self._leaving(joint, fun), (joint, 0.0, 0.0)))
                 continue
             for side, limit in self.stops.sides(joint):
-                out.append((_reaching(joint, side, limit), (joint, side, limit)))
+                event = _reaching(joint, side, limit, self.depth)
+                out.append((event, (joint, side, limit)))
         return out
 
     def _leaving(self, joint: int, fun: Rhs) -> Any:
@@ -254,11 +243,11 @@ class HybridPlant:
             self.events.append(StopEvent(t, joint, "release", 0.0))
 
 
-def _reaching(joint: int, side: float, limit: float) -> Any:
-    """``q_i - stop``, crossing zero into the stop (+1: rising, upper)."""
+def _reaching(joint: int, side: float, limit: float, depth: float) -> Any:
+    """``q_i - stop - side * depth``, crossing zero into the stop (+1: rising)."""
 
     def event(t: float, y: np.ndarray, *args: Any) -> float:
-        return float(y[joint] - limit)
+        return float(y[joint] - limit - side * depth)
 
     event.terminal = True  # type: ignore[attr-defined]
     event.direction = side  # type: ignore[attr-defined]

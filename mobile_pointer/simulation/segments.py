@@ -6,13 +6,14 @@ joints are held at a stop) fixed over it (:mod:`.hybrid`).
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
 
 from ..values import Joints
 
-__all__ = ["Segments"]
+__all__ = ["Segments", "held_time"]
 
 
 class Segments:
@@ -60,9 +61,24 @@ class Segments:
 
     def time_at_stop(self, end: float) -> Joints[float]:
         """How long each joint was held up to ``end`` [s]."""
-        bounds = [*self.starts[1:], end]
-        total = [0.0, 0.0]
-        for start, stop, mode in zip(self.starts, bounds, self.modes, strict=True):
-            for j in mode:
+        held = [(0 in mode, 1 in mode) for mode in self.modes]
+        return held_time(self.starts, held, end)
+
+
+def held_time(
+    starts: Sequence[float], held: Sequence[tuple[bool, bool]], end: float
+) -> Joints[float]:
+    """How long each joint was held up to ``end`` [s].
+
+    Args:
+        starts: Each segment's start [s], in order.
+        held: Each segment's ``(pan held, tilt held)``.
+        end: The run's end [s].
+    """
+    bounds = [*starts[1:], end]
+    total = [0.0, 0.0]
+    for start, stop, mode in zip(starts, bounds, held, strict=True):
+        for j in (0, 1):
+            if mode[j]:
                 total[j] += max(0.0, min(stop, end) - start)
-        return Joints(total[0], total[1])
+    return Joints(total[0], total[1])

@@ -15,28 +15,25 @@ generalized momentum ``(M v)_j``. :mod:`.hybrid` integrates the modes.
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING, NamedTuple
-
-import numpy as np
+from collections.abc import Sequence
+from typing import NamedTuple
 
 from ..control import ArmRange
-from ..errors import ScenarioError
-from ..values import ARM_JOINTS, Joints
-
-if TYPE_CHECKING:
-    from .parts import LoopParts
+from ..dynamics import stop_formulas as formulas
+from ..values import Joints
 
 __all__ = [
-    "BEYOND_STOP",
     "IMPACT_SPEED",
+    "MAX_STOP_EVENTS",
     "RELEASE_TOLERANCE",
     "JointStops",
+    "StopChatterError",
     "StopEvent",
     "StopRecord",
     "held_accelerations",
     "holding",
     "impact_rates",
-    "require_within_stops",
+    "stop_record",
 ]
 
 #: ``(M_pan_pan, M_pan_tilt, M_tilt_tilt)`` of the plant's arm [kg m^2].
@@ -52,9 +49,9 @@ RELEASE_TOLERANCE = 1e-9
 #: left its stop by rounding and rests on it again) is held, not counted.
 IMPACT_SPEED = 1e-6
 
-#: How far beyond a stop [rad] a path without the stops may go and still
-#: be the run with them (the stop never bound).
-BEYOND_STOP = 1e-9
+#: Most impacts, contacts and releases in one run: more is a joint
+#: chattering on its stop (a model or a loop to look at), and the run stops.
+MAX_STOP_EVENTS = 10_000
 
 
 class JointStops(NamedTuple):
@@ -84,8 +81,9 @@ class JointStops(NamedTuple):
         )
 
 
-def _matrix(mass: ArmMass) -> tuple[tuple[float, float], tuple[float, float]]:
-    return (mass[0], mass[1]), (mass[1], mass[2])
+def _sides(locked: dict[int, float]) -> tuple[float, float]:
+    """``(pan, tilt)`` modes: 0 free, the side of the stop if held."""
+    return locked.get(0, 0.0), locked.get(1, 0.0)
 
 
 def held_accelerations(
@@ -101,23 +99,12 @@ def held_accelerations(
 
     Returns:
         ``((pan_acc, tilt_acc), (lambda_pan, lambda_tilt))``: Eq. S2 and Eq.
-        S3 [rad/s^2, N m]; both joints held: zero accelerations and
-        ``lambda = -(tau - h)``.
+        S3 [rad/s^2, N m] (``stop_formulas.held_accelerations``).
     """
-    m = _matrix(mass)
-    force = (  # tau - h = M a_free
-        m[0][0] * free[0] + m[0][1] * free[1],
-        m[1][0] * free[0] + m[1][1] * free[1],
+    pan_acc, tilt_acc, reaction_pan, reaction_tilt = formulas.held_accelerations(
+        *mass, *free, *_sides(locked)
     )
-    if len(locked) == 2:
-        return (0.0, 0.0), (-force[0], -force[1])
-    (i,) = locked
-    j = 1 - i
-    acc = [0.0, 0.0]
-    acc[j] = force[j] / m[j][j]
-    reaction = [0.0, 0.0]
-    reaction[i] = m[i][j] * acc[j] - force[i]
-    return (acc[0], acc[1]), (reaction[0], reaction[1])
+    return (pan_acc, tilt_acc), (reaction_pan, reaction_tilt)
 
 
 def holding(
@@ -125,13 +112,14 @@ def holding(
 ) -> dict[int, float]:
     """Each locked joint's ``-side * lambda_i / M_ii`` [rad/s^2] (Eq. S5).
 
-    An upper stop can only push down (``lambda <= 0``), a lower one up; the
-    joint is released when this falls below ``-RELEASE_TOLERANCE``: its stop
-    would have to pull. Held alone, it is the free acceleration into the
-    stop scaled by ``1 - M_ij^2 / (M_ii M_jj)``.
+    The joint is released when this falls below ``-RELEASE_TOLERANCE``
+    (``stop_formulas.holding``).
     """
     diagonal = (mass[0], mass[2])
-    return {i: -side * reaction[i] / diagonal[i] for i, side in locked.items()}
+    return {
+        i: formulas.holding(diagonal[i], side, reaction[i])
+        for i, side in locked.items()
+    }
 
 
 def impact_rates(
@@ -139,19 +127,9 @@ def impact_rates(
 ) -> tuple[float, float]:
     """The rates just after ``joint`` hits its stop (Eq. S4).
 
-    The stop's impulse acts on that joint only (and the platform's drive
-    keeps the platform's prescribed rates): the joint's rate goes to zero,
-    the other joint's generalized momentum ``(M v)_j`` is continuous, so
-    ``dv_j = -M_ji dv_i / M_jj``; a joint already locked stays at rest.
+    ``stop_formulas.impact_rates``, the other joint held if it is locked.
     """
-    m = _matrix(mass)
-    other = 1 - joint
-    out = list(rates)
-    change = -rates[joint]
-    out[joint] = 0.0
-    if other not in locked:
-        out[other] = rates[other] - m[other][joint] * change / m[other][other]
-    return out[0], out[1]
+    return formulas.impact_rates(*mass, *rates, joint, (1 - joint) in locked)
 
 
 class StopEvent(NamedTuple):
@@ -189,31 +167,28 @@ class StopRecord(NamedTuple):
     events: tuple[StopEvent, ...] = ()
 
 
-def require_within_stops(parts: LoopParts, angles: np.ndarray) -> None:
-    """Refuse a run of a path without stops in which a stop would have bound.
-
-    Args:
-        parts: The run's parts (``arm.joint_stops``, the URDF's range).
-        angles: ``(pan, tilt)`` rows the path went through [rad], (n, 2).
-
-    Raises:
-        ScenarioError: Naming ``simulation.method``, if the stops are on and
-            a joint went more than ``BEYOND_STOP`` beyond one.
-    """
-    sc = parts.scenario
-    if not sc.arm.joint_stops:
-        return
-    stops = JointStops.of(parts.limits)
-    for joint, name in enumerate(ARM_JOINTS):
-        over = max(
-            float(np.max(angles[:, joint] - stops.upper[joint])),
-            float(np.max(stops.lower[joint] - angles[:, joint])),
-        )
-        if over > BEYOND_STOP:
-            raise ScenarioError(
-                "simulation.method",
-                sc.simulation.method,
-                "'RK45' here, or arm.joint_stops = false",
-                f"RK45-fast does not model the joint stops yet, and the {name} "
-                f"went {over:.3g} rad beyond its stop",
+def stop_record(events: Sequence[StopEvent], time_at_stop: Joints[float]) -> StopRecord:
+    """The run's stop metrics from its events and the time each joint was held."""
+    impacts = [e for e in events if e.kind == "impact"]
+    return StopRecord(
+        time_at_stop,
+        Joints(*(sum(e.joint == j for e in impacts) for j in (0, 1))),
+        Joints(
+            *(
+                max((e.speed for e in impacts if e.joint == j), default=0.0)
+                for j in (0, 1)
             )
+        ),
+        tuple(events),
+    )
+
+
+class StopChatterError(RuntimeError):
+    """More than ``MAX_STOP_EVENTS`` stop events by ``time`` [s]."""
+
+    def __init__(self, time: float) -> None:
+        super().__init__(
+            f"the joints chatter on their stops: {MAX_STOP_EVENTS} impacts "
+            f"and releases by t = {time:.6g} s"
+        )
+        self.time = time

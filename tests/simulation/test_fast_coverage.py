@@ -41,7 +41,7 @@ RECORD = "t,x,y,heading\n" + "".join(
     f"{k * 0.1:.1f},{k * 0.05:.3f},0.0,0.0\n" for k in range(30)
 )
 PAYLOAD = {"model_error": {"payload_mass": 1.5}}
-#: The plant without joint stops (RK45-fast refuses a run in which one binds).
+#: The plant without joint stops (the payload's tilt then sags past its stop).
 NO_STOPS = {"arm": {"joint_stops": False}}
 DISTURBED = {"disturbance": {"yaw_acceleration": 2.0, "yaw_frequency": 0.7}}
 
@@ -130,7 +130,7 @@ VALUES: dict[str, list[tuple[Any, dict[str, Any]]]] = {
     "model_error.mass_scale": [([1.2, 0.8], {})],
     "model_error.inertia_scale": [([1.1, 0.9], {})],
     "model_error.payload_mass": [(1.5, {}), (1.5, NO_STOPS)],  # the tilt sags
-    "model_error.payload_distance": [(0.2, {**PAYLOAD, **NO_STOPS})],
+    "model_error.payload_distance": [(0.2, PAYLOAD), (0.2, {**PAYLOAD, **NO_STOPS})],
     "disturbance.yaw_acceleration": [(2.0, DISTURBED)],
     "disturbance.yaw_frequency": [(0.7, DISTURBED)],
 }
@@ -204,10 +204,7 @@ def test_the_compiled_path_runs_or_refuses_every_key(tmp_path, name, value, cont
         fast = _runs(data, "RK45-fast", source)
     except mp.ScenarioError as refusal:
         assert refusal.name == "simulation.method", refusal
-        # what it lacks, or (found after the run) a stop that bound
-        assert "does not cover" in str(refusal) or (
-            "does not model the joint stops" in str(refusal)
-        )
+        assert "does not cover" in str(refusal)  # what it lacks, before the run
         return
     assert fast.keys() == reference.keys()
     for gains, run in reference.items():

@@ -76,9 +76,13 @@ def test_moving_targets_are_the_reference_runs(robot, kind):
 
 
 CONDITIONS = {
-    # the uncompensated payload sags the tilt 0.25 rad past its lower stop:
-    # compared without stops (with them RK45-fast refuses, test_joint_stops)
-    "payload": {"model_error": {"payload_mass": 1.5}, "arm": {"joint_stops": False}},
+    # the uncompensated payload sags the tilt onto its lower stop (held
+    # there), and without the stops 0.25 rad past it
+    "payload": {"model_error": {"payload_mass": 1.5}},
+    "payload without stops": {
+        "model_error": {"payload_mass": 1.5},
+        "arm": {"joint_stops": False},
+    },
     "scaled model": {
         "model_error": {"mass_scale": [1.2, 0.8], "inertia_scale": [1.1, 0.9]}
     },

@@ -26,6 +26,7 @@ from mobile_pointer.robot.spec import load_spec
 from mobile_pointer.simulation import PointingSimulation
 from mobile_pointer.simulation.closed_loop import ClosedLoop
 from mobile_pointer.simulation.hybrid import HybridPlant
+from mobile_pointer.simulation.methods import with_method
 from mobile_pointer.simulation.reference_path import ReferencePath
 from mobile_pointer.simulation.run import uniform_times
 from mobile_pointer.simulation.stops import RELEASE_TOLERANCE, JointStops, holding
@@ -107,7 +108,7 @@ def _mass(plant, pan: float, tilt: float) -> np.ndarray:
 def segmented(drone):
     """The drone on the reference path: its parts, gains, sampled segments."""
     simulation, _ = drone
-    parts = simulation.parts
+    parts = with_method(simulation.parts, "RK45")  # the scenario's: "auto"
     schedule = simulation._schedule("optimal")
     times = uniform_times(simulation.scenario.simulation.duration, 100.0)
     sampled = ReferencePath().run(parts, schedule, times)
@@ -246,28 +247,11 @@ def test_a_constant_torque_reaches_the_stop_when_free_flight_does(robot):
     assert hybrid.record(1.0).time_at_stop.tilt == pytest.approx(1.0 - crossing)
 
 
-def _binding(method: str, stops: bool = True) -> mp.Scenario:
-    """The paper robot with the tilt thrown down past its lower stop."""
-    return mp.load_scenario(
-        {
-            "target": {"position": [6.0, 0.0, -4.0]},
-            "arm": {"initial_velocity": [0.0, -6.0], "joint_stops": stops},
-            "simulation": {"duration": 1.5, "gains": "optimal", "method": method},
-        }
-    )
-
-
-def test_the_compiled_path_refuses_a_run_where_a_stop_binds(robot):
-    reference = mp.simulate(robot, _binding("RK45"))
-    assert reference.stops.stop_impacts.tilt >= 1
-    assert reference.columns["tilt"].min() >= robot.arm_limits.tilt.lower - 1e-9
-    with pytest.raises(mp.ScenarioError) as info:
-        mp.simulate(robot, _binding("RK45-fast"))
-    assert info.value.name == "simulation.method"
-    assert "does not model the joint stops" in str(info.value)
-    assert "arm.joint_stops = false" in str(info.value)
-    free = mp.simulate(robot, _binding("RK45-fast", stops=False))
-    assert free.columns["tilt"].min() < robot.arm_limits.tilt.lower - 1e-3
+def test_the_paper_run_with_stops_is_the_same_on_the_compiled_path(robot):
+    """The paper's tilt has stops, which never bind: the events never fire."""
     paper = mp.load_scenario({"simulation": {"duration": 2.0, "method": "RK45-fast"}})
     fast = mp.simulate(robot, paper)
+    free = mp.simulate(robot, _without_stops(paper))
     assert fast.stops.events == ()
+    for name, column in fast.columns.items():
+        assert np.array_equal(column, free.columns[name]), name

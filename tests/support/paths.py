@@ -39,9 +39,16 @@ def assert_same_run(reference, fast):
     (1e-9 rad on the paper run), and what is a function of time alone (the
     platform, the target, the desired angles) by rounding.
     """
-    assert abs(fast.rhs_evaluations - reference.rhs_evaluations) <= (
-        0.05 * reference.rhs_evaluations
-    )
+    if reference.stops.events:
+        # The reference also evaluates the loop in a held joint's release
+        # event, once a step and in its root search; the compiled path reads
+        # that from the step's last stage.
+        assert 0.5 * reference.rhs_evaluations <= fast.rhs_evaluations
+        assert fast.rhs_evaluations <= 1.05 * reference.rhs_evaluations
+    else:
+        assert abs(fast.rhs_evaluations - reference.rhs_evaluations) <= (
+            0.05 * reference.rhs_evaluations
+        )
     for column, values in reference.columns.items():
         rounding = 1e-12 * max(1.0, np.max(np.abs(values)))
         tolerance = (
@@ -57,3 +64,12 @@ def assert_same_run(reference, fast):
         got = getattr(fast.platform, name)
         assert got == (value if value is None else pytest.approx(value, rel=1e-12))
     assert fast.unreachable_time == reference.unreachable_time
+    # the joint stops: the same impacts, the time held to the event's location
+    assert fast.stops.stop_impacts == reference.stops.stop_impacts
+    for joint in ("pan", "tilt"):
+        assert getattr(fast.stops.time_at_stop, joint) == pytest.approx(
+            getattr(reference.stops.time_at_stop, joint), abs=1e-6
+        )
+        assert getattr(fast.stops.max_impact_speed, joint) == pytest.approx(
+            getattr(reference.stops.max_impact_speed, joint), rel=1e-6, abs=1e-9
+        )

@@ -36,7 +36,16 @@ _PACKAGE = _HERE.parents[1]
 SOURCES = (
     *(
         _HERE / f"{name}.py"
-        for name in ("jit", "tables", "layout", "motion", "kernels", "dp5", "rows")
+        for name in (
+            "jit",
+            "tables",
+            "layout",
+            "motion",
+            "kernels",
+            "events",
+            "dp5",
+            "rows",
+        )
     ),
     *(
         _PACKAGE / layer / "formulas.py"
@@ -47,6 +56,8 @@ SOURCES = (
     _PACKAGE / "pointing" / "head_formulas.py",
     _HERE.parent / "samples.py",  # COLUMN
     _HERE.parent / "piecewise.py",  # DIVERGED_RATE
+    _HERE.parent / "stops.py",  # IMPACT_SPEED, RELEASE_TOLERANCE
+    _PACKAGE / "dynamics" / "stop_formulas.py",
 )
 
 

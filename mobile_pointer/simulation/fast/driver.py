@@ -16,7 +16,16 @@ import pinocchio as pin
 
 from ..run import PanAxisCrossingError
 from ..samples import COLUMN, LoopSample
-from .dp5 import STEP_COLUMNS, integrate
+from ..segments import held_time
+from ..stops import (
+    MAX_STOP_EVENTS,
+    StopChatterError,
+    StopEvent,
+    StopRecord,
+    stop_record,
+)
+from .dp5 import integrate
+from .events import EVENT_COLUMNS, KIND_NAMES
 from .layout import (
     PROGRESS,
     SLOT,
@@ -27,7 +36,7 @@ from .layout import (
     Status,
     loop_ref,
 )
-from .rows import dense, sample
+from .rows import FIRST_COLUMN, SIDE_COLUMN, STEP_COLUMNS, dense, modes, sample
 from .tables import LoopTable
 
 __all__ = ["DivergedError", "FastLoop", "FastSolution"]
@@ -39,19 +48,42 @@ class FastSolution:
     """Accepted steps with scipy's dense output between them.
 
     Attributes:
-        steps: One row per step: ``t, h, y (4), Q (16)``.
+        steps: One row per step: ``t, h, y (4), Q (16)``, the plant's mode
+            and a segment's start (``rows.STEP_COLUMNS``).
         rhs_evaluations: Right-hand-side evaluations.
+        events: The stop events, one ``(time, joint, kind, speed)`` row each.
     """
 
-    def __init__(self, steps: np.ndarray, rhs_evaluations: int) -> None:
+    def __init__(
+        self,
+        steps: np.ndarray,
+        rhs_evaluations: int,
+        events: np.ndarray | None = None,
+    ) -> None:
         self.steps = steps
         self.rhs_evaluations = rhs_evaluations
+        self.events = np.zeros((0, EVENT_COLUMNS)) if events is None else events
 
     def __call__(self, t: float | np.ndarray) -> np.ndarray:
         """The state at t (shape (4,)) or at each of several times (4, n)."""
         times = np.atleast_1d(np.asarray(t, dtype=float))
         states = dense(self.steps, times)
         return states[:, 0] if np.ndim(t) == 0 else states
+
+    def at_stop(self, times: np.ndarray) -> np.ndarray:
+        """1.0 where a joint is held at a stop, else 0.0: shape (n, 2)."""
+        return (modes(self.steps, np.asarray(times, dtype=float)) != 0.0).astype(float)
+
+    def record(self, end: float) -> StopRecord:
+        """The stops' metrics of the run up to ``end`` [s]."""
+        first = self.steps[:, FIRST_COLUMN] == 1.0
+        sides = self.steps[first, SIDE_COLUMN : SIDE_COLUMN + 2] != 0.0
+        held = [(bool(pan), bool(tilt)) for pan, tilt in sides]
+        events = [
+            StopEvent(float(t), int(joint), KIND_NAMES[int(kind)], float(speed))
+            for t, joint, kind, speed in self.events
+        ]
+        return stop_record(events, held_time(self.steps[first, 0].tolist(), held, end))
 
 
 class FastLoop:
@@ -115,6 +147,7 @@ class FastLoop:
         atol: float,
         ticks: np.ndarray | None = None,
         on_tick: Callable[[float, np.ndarray], tuple[float, float]] | None = None,
+        stops: np.ndarray | None = None,
     ) -> FastSolution:
         """Integrate from 0 to ``duration`` [s] from the state y0.
 
@@ -127,11 +160,14 @@ class FastLoop:
             ticks: Controller tick times [s], for discrete control.
             on_tick: ``(t, state) -> (pan, tilt)`` torques [N m] applied
                 (held and saturated) until the next tick.
+            stops: ``(pan_lower, pan_upper, tilt_lower, tilt_upper)`` [rad],
+                the plant's stops (None: none).
 
         Raises:
             PanAxisCrossingError: If the target comes onto the pan axis.
             DivergedError: If an arm rate passes ``DIVERGED_RATE`` (ticks).
             RuntimeError: If the step size underflows.
+            StopChatterError: If the joints chatter on their stops.
         """
         arrays = self.arrays
         scratch, progress = arrays.scratch, arrays.progress
@@ -145,7 +181,11 @@ class FastLoop:
         y = np.asarray(y0, dtype=float)
         tick_times = np.zeros(0) if ticks is None else np.asarray(ticks, dtype=float)
         ref = loop_ref(table, arrays)
-        steps = integrate(0.0, duration, y, rtol, atol, ref, chunk, tick_times)
+        limits = np.zeros(0) if stops is None else np.asarray(stops, dtype=float)
+        events = np.empty((MAX_STOP_EVENTS + 1, EVENT_COLUMNS))
+        steps = integrate(
+            0.0, duration, y, rtol, atol, ref, chunk, tick_times, limits, events
+        )
         # Plain ints in the loop: an enum member's look-up costs 0.1 us.
         need_loop, need_plant = Request.NEED_LOOP.value, Request.NEED_PLANT.value
         need_tick = Request.NEED_TICK.value
@@ -167,7 +207,11 @@ class FastLoop:
                 kept.append(chunk.copy())
         self._raise_on(arrays)
         kept.append(chunk[: progress[PROGRESS.steps_in_chunk]].copy())
-        return FastSolution(np.concatenate(kept), int(progress[PROGRESS.evaluations]))
+        return FastSolution(
+            np.concatenate(kept),
+            int(progress[PROGRESS.evaluations]),
+            events[: progress[PROGRESS.stop_events]].copy(),
+        )
 
     def sample(
         self,
@@ -218,6 +262,8 @@ class FastLoop:
             raise RuntimeError(f"step size too small at t = {time}")
         if status == Status.DIVERGED:
             raise DivergedError(time)
+        if status == Status.CHATTER:
+            raise StopChatterError(time)
 
 
 class DivergedError(Exception):

@@ -18,6 +18,7 @@ from numba import types
 from numba.extending import intrinsic, overload, register_jitable
 
 from ...control import formulas as control_formulas
+from ...dynamics import stop_formulas
 from ...motion import curve_formulas
 from ...motion import formulas as motion_formulas
 from ...pointing import formulas as pointing_formulas
@@ -35,6 +36,7 @@ FORMULAS: tuple[ModuleType, ...] = (
     head_chain_formulas,
     head_formulas,
     control_formulas,
+    stop_formulas,
 )
 
 

@@ -65,6 +65,8 @@ class Status(IntEnum):
     STEP_TOO_SMALL = 2
     #: An arm rate passed ``DIVERGED_RATE`` at a tick's end (discrete control).
     DIVERGED = 3
+    #: More stop events than ``stops.MAX_STOP_EVENTS`` (a joint chattering).
+    CHATTER = 4
 
 
 class Progress(NamedTuple, Generic[T]):
@@ -74,11 +76,13 @@ class Progress(NamedTuple, Generic[T]):
         steps_in_chunk: Accepted steps in the current chunk.
         evaluations: Right-hand-side evaluations so far.
         status: A :class:`Status`.
+        stop_events: Rows of the stop events' array filled.
     """
 
     steps_in_chunk: T
     evaluations: T
     status: T
+    stop_events: T
 
 
 #: The progress array's slots.
@@ -99,6 +103,12 @@ class Scratch(NamedTuple, Generic[T]):
         previous_pan: A real head's last IK solution [rad] (its branch).
         previous_tilt: Its tilt [rad].
         has_previous: 1.0 once there is one.
+        side_pan: The pan's mode: 0 free, +1 held at its upper stop, -1 at
+            its lower one.
+        side_tilt: The tilt's.
+        holding_pan: A held pan's ``holding`` (Eq. S5) [rad/s^2], at the
+            last evaluation.
+        holding_tilt: A held tilt's.
     """
 
     time: T
@@ -108,6 +118,10 @@ class Scratch(NamedTuple, Generic[T]):
     previous_pan: T
     previous_tilt: T
     has_previous: T
+    side_pan: T
+    side_tilt: T
+    holding_pan: T
+    holding_tilt: T
 
 
 #: The scratch array's slots.
@@ -194,14 +208,32 @@ def _new_ref(table, arrays):
 def loop_ref(table: LoopTable, arrays: LoopArrays) -> LoopRef:
     """The run's table and the arrays, for the compiled code.
 
+    The first call in a process checks the layout against the one the
+    compiled code was built for (``numba.typeof``, about 1 ms); later calls
+    only check that numba did not need a new specialisation, which a
+    changed layout would make it compile.
+
     Raises:
         TypeError: If an array is not of the layout the compiled code was
             built for (float64, C-ordered; ``mass`` Fortran-ordered).
     """
+    known = len(_new_ref.overloads)
+    if not known:
+        _check_layout(table, arrays)
+    try:
+        ref = _new_ref(table, arrays)
+    except Exception:  # numba could not type it: say which part differs
+        _check_layout(table, arrays)
+        raise
+    if len(_new_ref.overloads) > known > 0:
+        _check_layout(table, arrays)
+    return ref
+
+
+def _check_layout(table: LoopTable, arrays: LoopArrays) -> None:
     for given, expected, what in (
         (numba.typeof(table), TABLE_TYPE, "table"),
         (numba.typeof(arrays), ARRAYS_TYPE, "arrays"),
     ):
         if given != expected:
             raise TypeError(f"the loop's {what} is {given}, expected {expected}")
-    return _new_ref(table, arrays)

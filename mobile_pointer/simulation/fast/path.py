@@ -23,7 +23,6 @@ from ..parts import LoopParts
 from ..piecewise import unstable_loop
 from ..run import PanAxisCrossingError, uniform_times
 from ..samples import COLUMN, HeldCommand, Sampled, sampled_run
-from ..stops import require_within_stops
 from .cache import cache_folder, compile_notice
 from .coverage import uncovered
 from .driver import DivergedError, FastLoop
@@ -104,6 +103,7 @@ class FastPath:
                 sc.simulation.atol,
                 ticks,
                 tick,
+                _stops(parts),
             )
         except PointingSingularityError as exc:  # raised at a tick
             assert tick is not None
@@ -122,8 +122,6 @@ class FastPath:
             held = tick.held_at(ticks, sample_times[order])
         rows = np.empty((sample_times.size, len(COLUMN)))
         rows[order] = loop.sample(table, solution, sample_times[order], held)
-        angles = (solution.steps[:, 2:4], rows[:, [COLUMN.pan, COLUMN.tilt]])
-        require_within_stops(parts, np.concatenate(angles))  # no stops here yet
         return sampled_run(
             times,
             rows[:-1],
@@ -133,7 +131,19 @@ class FastPath:
             wall_time,
             solution,
             None if tick is None else np.array(tick.controller.decided, dtype=float),
+            solution.at_stop(times),
+            solution.record(sc.simulation.duration),
         )
+
+
+def _stops(parts: LoopParts) -> np.ndarray | None:
+    """The plant's stops at the URDF's range, or None (``arm.joint_stops``)."""
+    if not parts.scenario.arm.joint_stops:
+        return None
+    lim = parts.limits
+    return np.array(
+        [lim.pan_lower, lim.pan_upper, lim.tilt_lower, lim.tilt_upper], dtype=float
+    )
 
 
 class _Ticks:

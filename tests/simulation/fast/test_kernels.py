@@ -213,3 +213,14 @@ def test_the_compiled_wrap_is_the_ieee_remainder_bit_for_bit():
         remainder = math.remainder(angle, math.tau)
         expected = math.pi if remainder == -math.pi else remainder
         assert compiled(angle) == wrap_angle(angle) == expected, angle
+
+
+def test_a_loop_of_another_layout_is_refused(robot):
+    """A float32 array would make numba compile another specialisation."""
+    platform = mp.load_scenario().platform_trajectory(robot)
+    gains = GainValues(PDGains(58.9, 15.4), PDGains(39.4, 12.5))
+    table = loop_table(platform, TARGETS["fixed"], 0.5, gains, ArmRange())
+    arrays, _ = _ref(table)  # the layout compiled for
+    wrong = arrays._replace(sample=arrays.sample.astype(np.float32))
+    with pytest.raises(TypeError, match="the loop's arrays"):
+        loop_ref(table, wrong)
