@@ -20,12 +20,7 @@ import numpy as np
 from numba import njit
 from scipy.integrate import RK45
 
-from ...dynamics.stop_formulas import (
-    contact_depth,
-    held_accelerations,
-    holding,
-    impact_rates,
-)
+from ...dynamics.stop_formulas import contact_depth, impact_rates
 from ..piecewise import DIVERGED_RATE
 from ..samples import COLUMN
 from ..stops import IMPACT_SPEED, RELEASE_TOLERANCE
@@ -34,11 +29,15 @@ from .events import (
     IMPACT,
     RELEASE,
     active,
+    armed,
     brent_next,
     brent_start,
+    event_side,
+    event_value,
+    record_event,
     stop_position,
 )
-from .kernels import arm_acceleration, prepare, prepare_plant, solve_arm
+from .kernels import begin, derivative, prepare_plant
 from .layout import PROGRESS, SLOT, Request, Status
 from .rows import FIRST_COLUMN, SIDE_COLUMN, STEP_COLUMNS, dense_row
 
@@ -68,97 +67,10 @@ def _rms_scaled(values, scale):
 
 
 @njit(cache=True)
-def _begin(t, y, ref, plant_only):
-    """Pinocchio's inputs at (t, y): the whole loop, or the plant alone.
-
-    False (and ``Status.ON_PAN_AXIS``) if the target is on the pan axis.
-    """
-    if plant_only:
-        return prepare_plant(t, y, ref)
-    return prepare(t, y, ref)
-
-
-@njit(cache=True)
-def _derivative(y, ref, held, out):
-    """``d/dt (pan, tilt, pan_rate, tilt_rate)`` once Pinocchio has run.
-
-    In the plant's mode (``SLOT.side_pan``, ``side_tilt``): a held joint's
-    acceleration is zero (Eq. S2), and its ``holding`` (Eq. S5) is left in
-    ``SLOT.holding_pan``, ``holding_tilt``.
-    """
-    arrays, limits = ref.arrays, ref.table.torque_limits
-    scratch, mass = arrays.scratch, arrays.mass
-    if held:
-        pan_acc, tilt_acc = solve_arm(
-            scratch[SLOT.held_pan], scratch[SLOT.held_tilt], mass, arrays.bias
-        )
-    else:
-        pan_acc, tilt_acc, _, _ = arm_acceleration(arrays, limits)
-    side_pan, side_tilt = scratch[SLOT.side_pan], scratch[SLOT.side_tilt]
-    if side_pan != 0.0 or side_tilt != 0.0:
-        pan_acc, tilt_acc, reaction_pan, reaction_tilt = held_accelerations(
-            mass[3, 3], mass[3, 4], mass[4, 4], pan_acc, tilt_acc, side_pan, side_tilt
-        )
-        if side_pan != 0.0:
-            scratch[SLOT.holding_pan] = holding(mass[3, 3], side_pan, reaction_pan)
-        if side_tilt != 0.0:
-            scratch[SLOT.holding_tilt] = holding(mass[4, 4], side_tilt, reaction_tilt)
-    out[0], out[1], out[2], out[3] = y[2], y[3], pan_acc, tilt_acc
-    arrays.progress[PROGRESS.evaluations] += 1
-
-
-@njit(cache=True)
 def _stop(ref, status, t):
     """End the integration with ``status`` at time t [s]."""
     ref.arrays.progress[PROGRESS.status] = status
     ref.arrays.scratch[SLOT.time] = t
-
-
-@njit(cache=True)
-def _record(ref, events, t, joint, kind, speed):
-    """Add a stop event row; False (and ``Status.CHATTER``) past the limit."""
-    progress = ref.arrays.progress
-    n = progress[PROGRESS.stop_events]
-    if n >= events.shape[0]:
-        _stop(ref, Status.CHATTER.value, t)
-        return False
-    events[n, 0], events[n, 1], events[n, 2], events[n, 3] = t, joint, kind, speed
-    progress[PROGRESS.stop_events] = n + 1
-    return True
-
-
-@njit(cache=True)
-def _event_value(event, y, scratch, stops, depth):
-    """An event function at the state y (its loop evaluated for a release).
-
-    Events 0-3: the pan's upper, lower, the tilt's upper, lower stop being
-    reached (``q_i - stop - side * depth``, ``contact_depth``); 4, 5: the
-    held pan's, tilt's ``holding`` plus ``RELEASE_TOLERANCE`` (Eq. S5).
-    """
-    if event >= 4:
-        joint = event - 4
-        return scratch[SLOT.holding_pan + joint] + RELEASE_TOLERANCE
-    joint, side = event // 2, _event_side(event)
-    return y[joint] - stop_position(stops, joint, side) - side * depth
-
-
-@njit(cache=True, inline="always")
-def _event_side(event):
-    """The stop's side of a reaching event (+1 upper, -1 lower); 0 a release."""
-    if event >= 4:
-        return 0.0
-    return 1.0 if event % 2 == 0 else -1.0
-
-
-@njit(cache=True)
-def _armed(event, stops, side):
-    """Whether the event is watched in the mode (``hybrid``'s ``_events``)."""
-    if event >= 4:
-        return side[event - 4] != 0.0
-    joint = event // 2
-    return side[joint] == 0.0 and math.isfinite(
-        stop_position(stops, joint, _event_side(event))
-    )
 
 
 @njit(cache=True)
@@ -261,17 +173,17 @@ def integrate(t0, t1, y0, rtol, atol, ref, chunk, ticks, stops, events):
                     side[joint] = pending[p, 1]
                     scratch[SLOT.side_pan + joint] = side[joint]
                     kind = _IMPACT if speed >= IMPACT_SPEED else _CONTACT
-                    if not _record(ref, events, t, joint, kind, speed):
+                    if not record_event(ref, events, t, joint, kind, speed):
                         return
                 n_pending = 0
                 # Settle the mode (hybrid's _settle): release the held joints
                 # whose stop would pull, hold the resting ones pushed into it.
                 for _ in range(4):
                     while side[0] != 0.0 or side[1] != 0.0:
-                        if not _begin(t, y, ref, held):
+                        if not begin(t, y, ref, held):
                             return
                         yield code
-                        _derivative(y, ref, held, f1)
+                        derivative(y, ref, held, f1)
                         joint = -1
                         least = 0.0
                         for j in range(2):
@@ -282,7 +194,7 @@ def integrate(t0, t1, y0, rtol, atol, ref, chunk, ticks, stops, events):
                             break
                         side[joint] = 0.0
                         scratch[SLOT.side_pan + joint] = 0.0
-                        if not _record(ref, events, t, joint, _RELEASE, 0.0):
+                        if not record_event(ref, events, t, joint, _RELEASE, 0.0):
                             return
                     resting = 0
                     for joint in range(2):
@@ -301,15 +213,15 @@ def integrate(t0, t1, y0, rtol, atol, ref, chunk, ticks, stops, events):
                                 limit = stop_position(stops, joint, s)
                                 if not (y[joint] == limit and y[2 + joint] == 0.0):
                                     continue
-                                if not _begin(t, y, ref, held):
+                                if not begin(t, y, ref, held):
                                     return
                                 yield code
-                                _derivative(y, ref, held, f1)
+                                derivative(y, ref, held, f1)
                                 if s * f1[2 + joint] > 0.0:
                                     side[joint] = s
                                     scratch[SLOT.side_pan + joint] = s
                                     holds = True
-                                    if not _record(
+                                    if not record_event(
                                         ref, events, t, joint, _CONTACT, 0.0
                                     ):
                                         return
@@ -318,14 +230,14 @@ def integrate(t0, t1, y0, rtol, atol, ref, chunk, ticks, stops, events):
                 released = -1
             if t >= end:
                 break
-            if not _begin(t, y, ref, held):
+            if not begin(t, y, ref, held):
                 return
             yield code
-            _derivative(y, ref, held, f)
+            derivative(y, ref, held, f)
             if has_stops:
                 for e in range(6):
-                    if _armed(e, stops, side):
-                        g_old[e] = _event_value(e, y, scratch, stops, depth)
+                    if armed(e, stops, side):
+                        g_old[e] = event_value(e, y, scratch, stops, depth)
             if held:
                 h_abs = end - t  # solve_ivp's first_step: the time left
             else:  # scipy's select_initial_step (order 4 + 1)
@@ -337,10 +249,10 @@ def integrate(t0, t1, y0, rtol, atol, ref, chunk, ticks, stops, events):
                 h0 = min(h0, end - t)
                 for j in range(4):
                     y_stage[j] = y[j] + h0 * f[j]
-                if not _begin(t + h0, y_stage, ref, held):
+                if not begin(t + h0, y_stage, ref, held):
                     return
                 yield code
-                _derivative(y_stage, ref, held, f1)
+                derivative(y_stage, ref, held, f1)
                 d2 = _rms_scaled(f1 - f, scale) / h0
                 if d1 <= 1e-15 and d2 <= 1e-15:
                     h1 = max(1e-6, h0 * 1e-3)
@@ -367,10 +279,10 @@ def integrate(t0, t1, y0, rtol, atol, ref, chunk, ticks, stops, events):
                             for m in range(s):
                                 acc += K[m, j] * _A[s, m]
                             y_stage[j] = y[j] + acc * h
-                        if not _begin(t + _C[s] * h, y_stage, ref, held):
+                        if not begin(t + _C[s] * h, y_stage, ref, held):
                             return
                         yield code
-                        _derivative(y_stage, ref, held, K[s])
+                        derivative(y_stage, ref, held, K[s])
                     y_new[:] = y_stage  # the seventh stage is at y_new
                     total = 0.0
                     for j in range(4):
@@ -408,12 +320,12 @@ def integrate(t0, t1, y0, rtol, atol, ref, chunk, ticks, stops, events):
                 if has_stops:  # the events across the step (solve_ivp's)
                     root = t_new
                     for e in range(6):  # the holdings are the last stage's
-                        if _armed(e, stops, side):
-                            g_new[e] = _event_value(e, y_new, scratch, stops, depth)
+                        if armed(e, stops, side):
+                            g_new[e] = event_value(e, y_new, scratch, stops, depth)
                     for e in range(6):
-                        direction = -1.0 if e >= 4 else _event_side(e)
+                        direction = -1.0 if e >= 4 else event_side(e)
                         if not (
-                            _armed(e, stops, side)
+                            armed(e, stops, side)
                             and active(g_old[e], g_new[e], direction)
                         ):
                             continue
@@ -422,11 +334,11 @@ def integrate(t0, t1, y0, rtol, atol, ref, chunk, ticks, stops, events):
                         while not done:  # the root on the dense output
                             dense_row(row, x, y_stage)
                             if e >= 4:
-                                if not _begin(x, y_stage, ref, held):
+                                if not begin(x, y_stage, ref, held):
                                     return
                                 yield code
-                                _derivative(y_stage, ref, held, f1)
-                            value = _event_value(e, y_stage, scratch, stops, depth)
+                                derivative(y_stage, ref, held, f1)
+                            value = event_value(e, y_stage, scratch, stops, depth)
                             x, done = brent_next(search, value)
                         if fired < 0 or x < root:
                             fired, root = e, x
@@ -445,12 +357,12 @@ def integrate(t0, t1, y0, rtol, atol, ref, chunk, ticks, stops, events):
                 joint = fired - 4
                 side[joint] = 0.0
                 scratch[SLOT.side_pan + joint] = 0.0
-                if not _record(ref, events, t, joint, _RELEASE, 0.0):
+                if not record_event(ref, events, t, joint, _RELEASE, 0.0):
                     return
                 released = joint
             else:
                 pending[0, 0] = fired // 2
-                pending[0, 1] = _event_side(fired)
+                pending[0, 1] = event_side(fired)
                 pending[0, 2] = stop_position(stops, fired // 2, pending[0, 1])
                 n_pending = 1
         if held and not (abs(y[2]) < DIVERGED_RATE and abs(y[3]) < DIVERGED_RATE):

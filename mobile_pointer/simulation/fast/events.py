@@ -17,6 +17,9 @@ import math
 import numpy as np
 from numba import njit
 
+from ..stops import RELEASE_TOLERANCE
+from .layout import PROGRESS, SLOT, Status
+
 __all__ = [
     "CONTACT",
     "EVENT_COLUMNS",
@@ -24,8 +27,12 @@ __all__ = [
     "KIND_NAMES",
     "RELEASE",
     "active",
+    "armed",
     "brent_next",
     "brent_start",
+    "event_side",
+    "event_value",
+    "record_event",
     "stop_position",
 ]
 
@@ -150,3 +157,51 @@ def _iterate(state):
     state[_SPRE], state[_SCUR] = spre, scur
     state[_COUNT] += 1.0
     return xcur, False
+
+
+@njit(cache=True)
+def record_event(ref, events, t, joint, kind, speed):
+    """Add a stop event row; False (and ``Status.CHATTER``) past the limit."""
+    progress = ref.arrays.progress
+    n = progress[PROGRESS.stop_events]
+    if n >= events.shape[0]:
+        progress[PROGRESS.status] = Status.CHATTER.value
+        ref.arrays.scratch[SLOT.time] = t
+        return False
+    events[n, 0], events[n, 1], events[n, 2], events[n, 3] = t, joint, kind, speed
+    progress[PROGRESS.stop_events] = n + 1
+    return True
+
+
+@njit(cache=True)
+def event_value(event, y, scratch, stops, depth):
+    """An event function at the state y (its loop evaluated for a release).
+
+    Events 0-3: the pan's upper, lower, the tilt's upper, lower stop being
+    reached (``q_i - stop - side * depth``, ``contact_depth``); 4, 5: the
+    held pan's, tilt's ``holding`` plus ``RELEASE_TOLERANCE`` (Eq. S5).
+    """
+    if event >= 4:
+        joint = event - 4
+        return scratch[SLOT.holding_pan + joint] + RELEASE_TOLERANCE
+    joint, side = event // 2, event_side(event)
+    return y[joint] - stop_position(stops, joint, side) - side * depth
+
+
+@njit(cache=True, inline="always")
+def event_side(event):
+    """The stop's side of a reaching event (+1 upper, -1 lower); 0 a release."""
+    if event >= 4:
+        return 0.0
+    return 1.0 if event % 2 == 0 else -1.0
+
+
+@njit(cache=True)
+def armed(event, stops, side):
+    """Whether the event is watched in the mode (``hybrid``'s ``_events``)."""
+    if event >= 4:
+        return side[event - 4] != 0.0
+    joint = event // 2
+    return side[joint] == 0.0 and math.isfinite(
+        stop_position(stops, joint, event_side(event))
+    )

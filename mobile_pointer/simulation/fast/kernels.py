@@ -17,6 +17,7 @@ from __future__ import annotations
 from numba import njit
 
 from ...control.formulas import clamp_joint, commanded_acceleration, saturate
+from ...dynamics.stop_formulas import held_accelerations, holding
 from ...motion.formulas import motion_in_world, yaw_disturbance
 from ...pointing.formulas import (
     MIN_HORIZONTAL_DISTANCE,
@@ -29,7 +30,14 @@ from ..samples import COLUMN
 from .layout import PROGRESS, SLOT, Status
 from .motion import platform_state, target_state
 
-__all__ = ["arm_acceleration", "prepare", "prepare_plant", "solve_arm"]
+__all__ = [
+    "arm_acceleration",
+    "begin",
+    "derivative",
+    "prepare",
+    "prepare_plant",
+    "solve_arm",
+]
 
 
 @njit(cache=True)
@@ -204,3 +212,43 @@ def arm_acceleration(arrays, limits):
     applied_tilt = saturate(tau[4], limits[1])
     pan_acc, tilt_acc = solve_arm(applied_pan, applied_tilt, arrays.mass, arrays.bias)
     return pan_acc, tilt_acc, applied_pan, applied_tilt
+
+
+@njit(cache=True)
+def begin(t, y, ref, plant_only):
+    """Pinocchio's inputs at (t, y): the whole loop, or the plant alone.
+
+    False (and ``Status.ON_PAN_AXIS``) if the target is on the pan axis.
+    """
+    if plant_only:
+        return prepare_plant(t, y, ref)
+    return prepare(t, y, ref)
+
+
+@njit(cache=True)
+def derivative(y, ref, held, out):
+    """``d/dt (pan, tilt, pan_rate, tilt_rate)`` once Pinocchio has run.
+
+    In the plant's mode (``SLOT.side_pan``, ``side_tilt``): a held joint's
+    acceleration is zero (Eq. S2), and its ``holding`` (Eq. S5) is left in
+    ``SLOT.holding_pan``, ``holding_tilt``.
+    """
+    arrays, limits = ref.arrays, ref.table.torque_limits
+    scratch, mass = arrays.scratch, arrays.mass
+    if held:
+        pan_acc, tilt_acc = solve_arm(
+            scratch[SLOT.held_pan], scratch[SLOT.held_tilt], mass, arrays.bias
+        )
+    else:
+        pan_acc, tilt_acc, _, _ = arm_acceleration(arrays, limits)
+    side_pan, side_tilt = scratch[SLOT.side_pan], scratch[SLOT.side_tilt]
+    if side_pan != 0.0 or side_tilt != 0.0:
+        pan_acc, tilt_acc, reaction_pan, reaction_tilt = held_accelerations(
+            mass[3, 3], mass[3, 4], mass[4, 4], pan_acc, tilt_acc, side_pan, side_tilt
+        )
+        if side_pan != 0.0:
+            scratch[SLOT.holding_pan] = holding(mass[3, 3], side_pan, reaction_pan)
+        if side_tilt != 0.0:
+            scratch[SLOT.holding_tilt] = holding(mass[4, 4], side_tilt, reaction_tilt)
+    out[0], out[1], out[2], out[3] = y[2], y[3], pan_acc, tilt_acc
+    arrays.progress[PROGRESS.evaluations] += 1
