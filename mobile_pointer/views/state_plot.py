@@ -2,7 +2,8 @@
 
 Left, each joint's angle with the desired one (Eq. 6, clamped to the joint
 range) and the URDF position limits; right, its rate with the desired rate
-and the URDF velocity limits. A moving target adds its x, y, z below.
+and the URDF velocity limits; shaded where the joint is held at a stop. A
+moving target adds its x, y, z below.
 """
 
 from __future__ import annotations
@@ -35,6 +36,22 @@ def _desired(ax: Any, run: Run, column: str) -> None:
         alpha=0.7,
         label="desired",
     )
+
+
+def _held(ax: Any, run: Run, joint: str) -> None:
+    """Shade where the joint is held at a URDF stop (``docs/derivations.md`` §16)."""
+    held = run.columns[f"{joint}_at_stop"] == 1.0
+    if held.any():
+        ax.fill_between(
+            run.columns["t"],
+            0.0,
+            1.0,
+            where=held,
+            transform=ax.get_xaxis_transform(),
+            color="0.88",
+            lw=0,
+            label="held at a URDF stop",
+        )
 
 
 def draw_states(runs: Mapping[str, Run], horizon: float, moving: bool) -> Any:
@@ -70,6 +87,7 @@ def draw_states(runs: Mapping[str, Run], horizon: float, moving: bool) -> Any:
         rate.set_ylabel(f"{joint_label(first, joint)} rate [rad/s]")
         for ax in (angle, rate):
             tf_line(ax, horizon)
+            _held(ax, first, joint)
             ax.grid(alpha=0.3)
     if moving:
         target_panel(panels["target"], first)
@@ -77,6 +95,8 @@ def draw_states(runs: Mapping[str, Run], horizon: float, moving: bool) -> Any:
     bottom = [panels["target"]] if moving else [panels[last], panels[f"{last} rate"]]
     for ax in bottom:
         ax.set_xlabel("t [s]")
+    for ax in (panels[last], panels[f"{last} rate"]):
+        ax.tick_params(labelbottom=True)  # above a target panel too
     joints = [panels[name] for row in layout[:2] for name in row]
     title = "Desired and actual arm angles and rates" + figure_note(first, 5)
     return finish(fig, joints, title)

@@ -229,3 +229,22 @@ def test_labels_speak_the_robots_language(paper, drone):
         assert "Fig." not in titles["errors.png"]
         every = " ".join(ax.get_ylabel() for f in figures.values() for ax in f.axes)
         assert ("θ" in every) == (robot_name == "paper"), every
+
+
+def test_the_time_held_at_a_stop_is_shaded(drone):
+    """The shading spans the CSV's rows at a stop; the tilt row shows its times."""
+    _, runs, figures = drone
+    run = runs["optimal"]
+    axes = _axes(figures["states.png"])
+    t = run.columns["t"]
+    for joint in ("pan", "tilt"):
+        held = t[run.columns[f"{joint}_at_stop"] == 1.0]
+        (shade,) = [
+            c for c in axes[joint].collections if c.get_label() == "held at a URDF stop"
+        ]
+        xs = np.concatenate([p.vertices[:, 0] for p in shade.get_paths()])
+        assert xs.min() == pytest.approx(held.min()) and xs.max() == pytest.approx(
+            held.max()
+        )
+    labels = [x.get_text() for x in axes["tilt"].get_xticklabels() if x.get_text()]
+    assert labels  # above the target panel, the tilt row keeps its time labels
