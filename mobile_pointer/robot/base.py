@@ -20,7 +20,7 @@ import pinocchio as pin
 
 from ..errors import RobotDescriptionError
 from ..values import Joints
-from .chain import PointingChain, Rays
+from .chain import Frames, PointingChain, Rays
 from .parameters import JointLimits
 
 if TYPE_CHECKING:
@@ -122,3 +122,17 @@ class Robot(ABC):
             same as :meth:`frame_in_world` row by row, at once.
         """
         return self._pointing_chain.rays(configurations)
+
+    def pointing_frames(self, configurations: np.ndarray) -> Frames:
+        """The pointing frame's pose, for many configurations.
+
+        Args:
+            configurations: ``(x, y, heading, pan, tilt)`` per row, shape (n, 5).
+
+        Returns:
+            Origins [m], shape (n, 3), and rotations (columns: the frame's
+            axes in the world), shape (n, 3, 3): :meth:`frame_in_world` row
+            by row, at once; ``rotation @ pointing_axis`` is
+            :meth:`pointing_rays`' axis.
+        """
+        return self._pointing_chain.frames(configurations)

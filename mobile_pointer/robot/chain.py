@@ -17,7 +17,7 @@ import pinocchio as pin
 
 from ..errors import RobotDescriptionError
 
-__all__ = ["PointingChain", "Rays"]
+__all__ = ["Frames", "PointingChain", "Rays"]
 
 
 class Rays(NamedTuple):
@@ -30,6 +30,19 @@ class Rays(NamedTuple):
 
     origin: np.ndarray
     axis: np.ndarray
+
+
+class Frames(NamedTuple):
+    """Where a frame is and how it is turned, per sample (world frame).
+
+    Attributes:
+        origin: The frame's origin [m], shape (n, 3).
+        rotation: Its rotation (columns: the frame's axes in the world),
+            shape (n, 3, 3).
+    """
+
+    origin: np.ndarray
+    rotation: np.ndarray
 
 
 class _Joint(NamedTuple):
@@ -136,6 +149,29 @@ class PointingChain:
         Args:
             configurations: ``(x, y, heading, pan, tilt)`` per row, shape (n, 5).
         """
+        position, rotation = self._parent_poses(configurations)
+        origin = position + rotation @ self._frame_translation
+        axis = rotation @ (self._frame_rotation @ self._axis)
+        return Rays(origin, axis)
+
+    def frames(self, configurations: np.ndarray) -> Frames:
+        """The frame's origin and rotation for each configuration.
+
+        Args:
+            configurations: ``(x, y, heading, pan, tilt)`` per row, shape (n, 5).
+
+        Returns:
+            Its origins [m] and rotations; ``rotation @ axis`` is
+            :meth:`rays`' axis (to rounding).
+        """
+        position, rotation = self._parent_poses(configurations)
+        origin = position + rotation @ self._frame_translation
+        return Frames(origin, rotation @ self._frame_rotation)
+
+    def _parent_poses(
+        self, configurations: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """The frame's parent joint's position (n, 3) and rotation (n, 3, 3)."""
         q = np.asarray(configurations, dtype=float)
         n = q.shape[0]
         rotation = np.broadcast_to(np.eye(3), (n, 3, 3))
@@ -147,6 +183,4 @@ class PointingChain:
                 rotation = rotation @ _rotations(joint.direction, q[:, j])
             else:
                 position = position + (rotation @ joint.direction) * q[:, j, None]
-        origin = position + rotation @ self._frame_translation
-        axis = rotation @ (self._frame_rotation @ self._axis)
-        return Rays(origin, axis)
+        return position, rotation
