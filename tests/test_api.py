@@ -62,7 +62,8 @@ def test_figures_from_a_run_alone(robot):
 
 def test_save_writes_what_the_command_line_writes(tmp_path):
     config = tmp_path / "short.toml"
-    config.write_text("[simulation]\nduration = 1.0\n")
+    # The integrator named: "auto" may choose apart in two processes.
+    config.write_text("[simulation]\nduration = 1.0\nmethod = 'RK45'\n")
     subprocess.run(
         [
             sys.executable,

@@ -158,9 +158,12 @@ def test_weights_without_a_resolvable_optimum_name_the_keys_and_reason(
     ],
 )
 def test_stiff_loop_is_refused_up_front_naming_the_method(tmp_path, capsys, gains):
-    """These took 40-60 s with RK45; now refused before any run."""
+    """These took 40-60 s with RK45; now refused before any run (the default,
+    "auto", runs them on Radau: tests/simulation/test_auto_method.py)."""
     config = tmp_path / "stiff.toml"
-    config.write_text(gains + "[simulation]\nduration = 2.0\ngains = 'all'\n")
+    config.write_text(
+        gains + "[simulation]\nduration = 2.0\ngains = 'all'\nmethod = 'RK45'\n"
+    )
     out = tmp_path / "o"
     start = time.perf_counter()
     err = _error(capsys, "simulate", "--config", str(config), "--out", str(out))

@@ -10,6 +10,7 @@ the pan torques are negative first: a peak taken as ``max`` instead of
 from __future__ import annotations
 
 import csv
+import dataclasses
 import json
 import math
 import subprocess
@@ -67,7 +68,13 @@ def results(tmp_path_factory, robot):
         assert rows[0] == HEADER
         values = np.array([[float(v) for v in row] for row in rows[1:]])
         tables[name] = {key: values[:, k] for k, key in enumerate(HEADER)}
+    # "auto" may pick another integrator here (a process that has loaded the
+    # compiled path takes it): rerun the one the CLI's summary says it ran.
+    (method,) = {summary["runs"][name]["method_run"] for name in tables}
     scenario = mp.load_scenario(config)
+    scenario = dataclasses.replace(
+        scenario, simulation=dataclasses.replace(scenario.simulation, method=method)
+    )
     simulation = PointingSimulation(robot, scenario)
     runs = {name: simulation.run(name) for name in ("optimal", "riccati")}
     return summary, tables, runs

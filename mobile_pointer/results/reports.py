@@ -13,16 +13,21 @@ __all__ = ["gains_text", "simulate_text"]
 
 
 def simulate_text(summaries: Mapping[str, RunSummary], out: Path) -> str:
-    """Errors at t_f and peak torques of each run, and where the files are."""
+    """Errors at t_f, peak torques and integrator of each run, and the files."""
     lines = [
         f"{'gains':16s} {'|e(t_f)| pan':>13s} {'tilt':>10s} "
-        f"{'peak tau pan':>13s} {'tilt':>8s}  [rad, N m]"
+        f"{'peak tau pan':>13s} {'tilt':>8s}  {'method':9s}  [rad, N m]"
     ]
+    chosen = {}
     for name, summary in summaries.items():
         e, tau = summary.error_at_tf, summary.peak_torque
         lines.append(
             f"{name:16s} {e.pan:13.3e} {e.tilt:10.3e} {tau.pan:13.2f} {tau.tilt:8.2f}"
+            f"  {summary.method_run}"
         )
+        if summary.method != summary.method_run:
+            chosen[summary.method_run] = summary.method_reason
+    lines += [f"{summary.method} -> {run}: {why}" for run, why in chosen.items()]
     lines.append(
         f"Results and figures in {out}/ (open {out}/animation.html in a browser)"
         if (out / "animation.html").exists()

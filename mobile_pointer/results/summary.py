@@ -58,7 +58,12 @@ class RunSummary:
         platform: What the path demands of the base.
         warnings: What a user should know (missed tolerance, limits).
         rhs_evaluations: Right-hand-side evaluations.
-        wall_time_s: Integration wall time [s].
+        wall_time_s: Integration wall time [s] (the integration alone).
+        method: ``simulation.method`` as asked (``"auto"`` by default).
+        method_run: The integrator that ran (``"auto"`` resolved).
+        method_reason: Why that one, in a few words.
+        cache_load_s: Importing and loading the compiled path in this
+            process before the run [s] (0: none, or loaded already).
     """
 
     gains: Joints[PDGains]
@@ -90,6 +95,10 @@ class RunSummary:
     warnings: tuple[str, ...]
     rhs_evaluations: int
     wall_time_s: float
+    method: str
+    method_run: str
+    method_reason: str
+    cache_load_s: float
 
     def to_json(self) -> dict[str, Any]:
         """The entry as ``summary.json`` holds it."""
@@ -210,6 +219,10 @@ def summarize(run: Run) -> RunSummary:
         warnings=warnings(run),
         rhs_evaluations=run.rhs_evaluations,
         wall_time_s=run.wall_time_s,
+        method=run.method if run.scenario is None else run.scenario.simulation.method,
+        method_run=run.method,
+        method_reason=run.method_reason,
+        cache_load_s=run.cache_load_s,
     )
 
 

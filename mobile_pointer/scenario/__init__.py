@@ -25,6 +25,7 @@ from .schema import (
     MAX_SAMPLES,
     METHODS,
     GainChoice,
+    Integrator,
     Method,
     Scenario,
 )
@@ -42,6 +43,7 @@ __all__ = [
     "ActuatorLimits",
     "GainChoice",
     "GainReport",
+    "Integrator",
     "Method",
     "PlatformKind",
     "Scenario",

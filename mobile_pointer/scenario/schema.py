@@ -42,6 +42,7 @@ __all__ = [
     "ArmConfig",
     "GainChoice",
     "GainsConfig",
+    "Integrator",
     "JointGainsConfig",
     "Method",
     "PlatformConfig",
@@ -54,9 +55,10 @@ __all__ = [
 #: Most output samples (CSV rows) and recording frames of a run.
 MAX_SAMPLES = 1_000_000
 MAX_FRAMES = 15_000  # about 10 MB of animation.html
-#: Integrators of ``simulation.method``: Dormand-Prince (the paper's
-#: default), or an implicit one for stiff loops.
-Method = Literal["RK45", "RK45-fast", "Radau", "LSODA"]
+#: Integrators: Dormand-Prince (the paper's), compiled, or implicit (stiff
+#: loops); ``simulation.method`` is one, or ``"auto"`` (the runner picks).
+Integrator = Literal["RK45", "RK45-fast", "Radau", "LSODA"]
+Method = Literal["auto", Integrator]
 METHODS: tuple[Method, ...] = get_args(Method)
 #: Most right-hand sides an RK45 run may be estimated to need (about 10 s);
 #: past it the run is refused before it starts, pointing at Radau or LSODA.
@@ -150,9 +152,10 @@ class SimulationConfig:
     gains: GainChoice = key("both", Choice(GAIN_CHOICES), "gain sets to simulate")
     duration: float = key(10.0, Real(Bound(0.01, MAX_TIME, "s")), "simulated time [s]")
     method: Method = key(
-        "RK45",
+        "auto",
         Choice(METHODS),
-        "integrator (RK45: Dormand-Prince, the paper; RK45-fast: the same, compiled)",
+        "integrator: auto (chosen per run, summary.json's method_run), RK45 "
+        "(Dormand-Prince, the paper), RK45-fast (compiled), Radau/LSODA (stiff)",
     )
     rtol: float = key(1e-7, Real(Bound(1e-13, 1e-3)), "integrator rtol")
     atol: float = key(1e-9, Real(Bound(1e-15, 1e-3)), "integrator atol")

@@ -14,7 +14,7 @@ import numpy as np
 from ..control import GainSchedule, GainSet
 from ..motion import PlatformDemands
 from ..robot import JointLimits, Robot
-from ..scenario import Scenario
+from ..scenario import Integrator, Scenario
 from ..values import Joints
 from .stops import StopRecord
 
@@ -68,6 +68,12 @@ class Run:
         robot: The robot it ran on (None if built by hand).
         stops: What the joint stops did (``arm.joint_stops``): time held,
             impacts, impact speeds.
+        method: The integrator that ran (``simulation.method``, ``"auto"``
+            resolved).
+        method_reason: Why that one (``"simulation.method"`` if set).
+        cache_load_s: Importing and loading the compiled path in this
+            process before the run, apart from ``wall_time_s`` [s] (0 if
+            none: loaded already, or not needed).
     """
 
     name: GainSet
@@ -89,6 +95,9 @@ class Run:
     scenario: Scenario | None = field(default=None, repr=False, compare=False)
     robot: Robot | None = field(default=None, repr=False, compare=False)
     stops: StopRecord = field(default_factory=StopRecord)
+    method: Integrator = "RK45"
+    method_reason: str = "simulation.method"
+    cache_load_s: float = 0.0
 
     @property
     def controller_rate(self) -> float:

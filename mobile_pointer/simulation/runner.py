@@ -7,7 +7,8 @@ on the reference path (:mod:`.reference_path`: ``solve_ivp`` with
 side, or Radau, LSODA, or discrete control piecewise between ticks), or on
 the compiled fast path (:mod:`.fast`, ``simulation.method = "RK45-fast"``).
 Stiff loops are refused before they run
-(:mod:`~mobile_pointer.simulation.stiffness`).
+(:mod:`~mobile_pointer.simulation.stiffness`); ``"auto"`` is resolved once
+into one of those (:mod:`~mobile_pointer.simulation.methods`).
 """
 
 from __future__ import annotations
@@ -20,15 +21,23 @@ from ..control import GAIN_SETS, GainSchedule, GainSet
 from ..errors import InvalidInputError, PointingSingularityError, ScenarioError
 from ..pointing import line_of_sight_error
 from ..robot import CONFIGURATION_NAMES, Robot
-from ..scenario import MAX_RHS_EVALUATIONS, Method, Scenario, design_gains
+from ..scenario import MAX_RHS_EVALUATIONS, Scenario, design_gains, robot_for
+from ..scenario.schema import SimulationConfig
 from ..values import ARM_JOINTS, Joints
-from .parts import IntegrationPath, loop_parts
-from .reference_path import ReferencePath
+from .methods import Choice, Integrators, integration_path, with_method
+from .parts import loop_parts
 from .run import PanAxisCrossingError, Run, uniform_times
 from .samples import CSV_COLUMNS, Sampled
 from .stiffness import RK45_STABILITY, rk45_estimate
 
-__all__ = ["RK45_STABILITY", "PointingSimulation", "rk45_estimate", "simulate"]
+__all__ = [
+    "RK45_STABILITY",
+    "PointingSimulation",
+    "integration_path",
+    "load_compiled",
+    "rk45_estimate",
+    "simulate",
+]
 
 
 #: The key of each target kind that places the target.
@@ -41,17 +50,12 @@ _TARGET_KEY = {
 }
 
 
-def integration_path(method: Method) -> IntegrationPath:
-    """The path that integrates ``simulation.method``."""
-    if method == "RK45-fast":
-        from .fast import FastPath  # numba loads only for it
-
-        return FastPath()
-    return ReferencePath()
-
-
 class PointingSimulation:
     """The paper's closed loop for one scenario (checked once, run many times).
+
+    ``simulation.method = "auto"`` is resolved here, once for the scenario's
+    gain sets (a set run besides them: at its first run, by itself), into
+    ``method`` for the reason ``method_reason`` (:mod:`.methods`).
 
     Args:
         robot: The robot (its URDF gives every physical parameter).
@@ -68,7 +72,6 @@ class PointingSimulation:
         self.robot = robot
         self.scenario = scenario
         self.parts = loop_parts(robot, scenario)
-        self.path = integration_path(scenario.simulation.method)
         for k, joint in enumerate(ARM_JOINTS):
             value, limit = scenario.arm.initial_position[k], robot.arm_limits[k]
             if not limit.lower <= value <= limit.upper:
@@ -82,7 +85,18 @@ class PointingSimulation:
             self.parts.pointing.reference(self.parts.platform.state(0.0))
         except PointingSingularityError as exc:
             raise self._singular(exc, "at t = 0 s") from None
+        self._designs: dict[str, GainSchedule] = {}
         self._schedules: dict[str, GainSchedule] = {}
+        self.integrators = Integrators(lambda: self.parts, self._design)
+        self.method, self.method_reason, self.path = self.integrators.resolve(
+            scenario.gain_sets()
+        )
+
+    def _design(self, name: GainSet) -> GainSchedule:
+        """The gains of set ``name`` (designed once)."""
+        if name not in self._designs:
+            self._designs[name] = design_gains(self.scenario, name)
+        return self._designs[name]
 
     def require_affordable(self, names: tuple[GainSet, ...]) -> None:
         """Refuse, before any of them runs, gain sets too stiff for RK45.
@@ -98,9 +112,10 @@ class PointingSimulation:
         if name in self._schedules:
             return self._schedules[name]
         sc = self.scenario
-        schedule = design_gains(sc, name)
+        choice = self.integrators.of(name)
+        schedule = self._design(name)
         pole, evaluations = rk45_estimate(schedule, sc.simulation.duration)
-        rk45 = sc.simulation.method.startswith("RK45")
+        rk45 = choice.method.startswith("RK45")
         if rk45 and evaluations > MAX_RHS_EVALUATIONS:
             raise ScenarioError(
                 "simulation.method",
@@ -110,7 +125,7 @@ class PointingSimulation:
                 f"the {name} gains put the fastest pole at {pole:.3g} 1/s, so "
                 f"RK45 would need about {evaluations:.2g} right-hand sides",
             )
-        self.path.require_covered(self.parts, schedule)
+        choice.path.require_covered(with_method(self.parts, choice.method), schedule)
         self._schedules[name] = schedule
         return schedule
 
@@ -145,18 +160,28 @@ class PointingSimulation:
             raise InvalidInputError("gains", name, f"one of {GAIN_SETS}")
         sc = self.scenario
         schedule = self._schedule(name)
+        choice = self.integrators.of(name)
         times = uniform_times(sc.simulation.duration, sc.simulation.output_rate)
         try:
-            sampled = self.path.run(self.parts, schedule, times)
+            load_s = self.integrators.load(choice, schedule)
+            parts = with_method(self.parts, choice.method)
+            sampled = choice.path.run(parts, schedule, times)
         except PanAxisCrossingError as crossing:
             try:
                 self.parts.pointing.reference(self.parts.platform.state(crossing.time))
             except PointingSingularityError as exc:
                 raise self._singular(exc, f"at t = {crossing.time:.6g} s") from None
             raise
-        return self._assemble(name, schedule, sampled)
+        return self._assemble(name, schedule, sampled, choice, load_s)
 
-    def _assemble(self, name: GainSet, schedule: GainSchedule, sampled: Sampled) -> Run:
+    def _assemble(
+        self,
+        name: GainSet,
+        schedule: GainSchedule,
+        sampled: Sampled,
+        choice: Choice,
+        load_s: float,
+    ) -> Run:
         """The run from what its integration path sampled."""
         sc = self.scenario
         columns, dense = sampled.columns, sampled.dense
@@ -203,7 +228,28 @@ class PointingSimulation:
             scenario=sc,
             robot=self.robot,
             stops=sampled.stops,
+            method=choice.method,
+            method_reason=choice.reason,
+            cache_load_s=load_s,
         )
+
+
+def load_compiled(robot: Robot | None = None) -> float:
+    """Import and load the compiled path in this process, before a run needs it.
+
+    Once loaded, ``"auto"`` counts no load for it (a sweep's worker, a
+    notebook); on a cold cache this compiles it (about 30 s of CPU).
+
+    Args:
+        robot: The robot of the warm-up run (the paper's if None).
+
+    Returns:
+        The seconds it took [s] (0 if the process had loaded it).
+    """
+    sc = Scenario(simulation=SimulationConfig(method="RK45-fast"))
+    simulation = PointingSimulation(robot or robot_for(sc), sc)
+    choice = simulation.integrators.of("optimal")
+    return simulation.integrators.load(choice, simulation._schedule("optimal"))
 
 
 def simulate(

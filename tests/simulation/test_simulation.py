@@ -182,7 +182,10 @@ def test_runs_record_their_cost(robot, monkeypatch):
         return original(self, t, state)
 
     monkeypatch.setattr(ClosedLoop, "rhs", counted)
-    scenario = resolve_scenario({"simulation": {"duration": 2.0, "gains": "optimal"}})
+    # RK45 named: "auto" could take the compiled path, which has no ClosedLoop.
+    scenario = resolve_scenario(
+        {"simulation": {"duration": 2.0, "gains": "optimal", "method": "RK45"}}
+    )
     simulation = PointingSimulation(robot, scenario)
     start = time.perf_counter()
     run = simulation.run("optimal")

@@ -7,6 +7,10 @@ is therefore named by a hash of every source the compiled code reads
 (``SOURCES``) and of numba's version: any change there compiles afresh
 (about 30 s of CPU, once). The folder is the package's ``__pycache__`` if writable, else
 ``$NUMBA_CACHE_DIR``, ``~/.cache/mobile-pointer`` or the temporary folder.
+
+numba loads a function's cached code (or compiles it) at its first call, so
+the first run of a process would pay it inside its integration time:
+:func:`load_once` pays it in a warm-up run instead, timed apart.
 """
 
 from __future__ import annotations
@@ -19,13 +23,21 @@ import os
 import tempfile
 import threading
 import time
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from pathlib import Path
 
 import numba
 from numba.core import config as numba_config
 
-__all__ = ["SOURCES", "cache_folder", "compile_notice", "compiled_here", "is_cold"]
+__all__ = [
+    "SOURCES",
+    "cache_folder",
+    "compile_notice",
+    "compiled_here",
+    "is_cold",
+    "is_loaded",
+    "load_once",
+]
 
 _HERE = Path(__file__).resolve().parent
 _PACKAGE = _HERE.parents[1]
@@ -106,6 +118,7 @@ COMPILE_SECONDS = 35
 #: Seconds between the "still compiling" lines.
 TICK_SECONDS = 10.0
 _announced = False
+_loaded = False
 
 
 def is_cold(folder: Path) -> bool:
@@ -146,3 +159,27 @@ def compile_notice(folder: Path) -> Iterator[None]:
         done.set()
         ticker.join()
         log.warning("compiled the fast path in %.0f s", time.monotonic() - start)
+
+
+def is_loaded() -> bool:
+    """Whether this process has loaded (or compiled) the compiled code."""
+    return _loaded
+
+
+def load_once(warm_up: Callable[[], object]) -> float:
+    """Load the compiled code in this process, before a run is timed.
+
+    Args:
+        warm_up: A tiny run of the compiled path: its first calls load
+            numba's cache (about 0.5 s), or compile on a cold one.
+
+    Returns:
+        The seconds it took [s]; 0 once the process has loaded it.
+    """
+    global _loaded
+    if _loaded:
+        return 0.0
+    start = time.perf_counter()
+    warm_up()
+    _loaded = True
+    return time.perf_counter() - start
