@@ -17,6 +17,7 @@ from pathlib import Path
 from typing import Any
 
 from ..simulation import CSV_COLUMNS, Run
+from ..simulation.perceived_rows import PERCEPTION_COLUMNS
 from .folder import (
     check_output_folder,
     inject_fault,
@@ -29,11 +30,18 @@ __all__ = ["check_output_folder", "write_csv", "write_results"]
 
 
 def write_csv(run: Run, path: Path) -> None:
-    """Write a run's sampled trajectory (header line, one row per sample)."""
+    """Write a run's sampled trajectory (header line, one row per sample).
+
+    The columns are ``CSV_COLUMNS``, and ``PERCEPTION_COLUMNS`` after them
+    when the camera is on.
+    """
     with path.open("w", newline="", encoding="utf-8") as handle:
         writer = csv.writer(handle)
-        writer.writerow(CSV_COLUMNS)
-        columns = [run.columns[name] for name in CSV_COLUMNS]
+        names = CSV_COLUMNS
+        if run.perception is not None:
+            names = (*CSV_COLUMNS, *PERCEPTION_COLUMNS)
+        writer.writerow(names)
+        columns = [run.columns[name] for name in names]
         for row in zip(*columns, strict=True):
             writer.writerow([repr(float(v)) for v in row])
 

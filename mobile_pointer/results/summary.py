@@ -17,6 +17,7 @@ from ..control import PDGains
 from ..motion import PlatformDemands
 from ..simulation import Run
 from ..values import ARM_JOINTS, Joints, to_json
+from .perception import PerceptionSummary, summarize_perception
 
 __all__ = ["RunSummary", "summarize", "summary_document", "warnings"]
 
@@ -64,6 +65,8 @@ class RunSummary:
         method_reason: Why that one, in a few words.
         cache_load_s: Importing and loading the compiled path in this
             process before the run [s] (0: none, or loaded already).
+        perception: The camera's and estimator's metrics (None, and no
+            key in the JSON, without a camera: ``docs/perception.md``).
     """
 
     gains: Joints[PDGains]
@@ -99,10 +102,15 @@ class RunSummary:
     method_run: str
     method_reason: str
     cache_load_s: float
+    perception: PerceptionSummary | None = None
 
     def to_json(self) -> dict[str, Any]:
-        """The entry as ``summary.json`` holds it."""
-        return {f.name: to_json(getattr(self, f.name)) for f in fields(self)}
+        """The entry as ``summary.json`` holds it (no ``perception``: no camera)."""
+        return {
+            f.name: to_json(getattr(self, f.name))
+            for f in fields(self)
+            if f.name != "perception" or self.perception is not None
+        }
 
 
 def warnings(run: Run) -> tuple[str, ...]:
@@ -223,6 +231,7 @@ def summarize(run: Run) -> RunSummary:
         method_run=run.method,
         method_reason=run.method_reason,
         cache_load_s=run.cache_load_s,
+        perception=summarize_perception(run),
     )
 
 

@@ -18,11 +18,13 @@ from ..values import ARM_JOINTS
 
 __all__ = [
     "ACTUATOR_LIMITS",
+    "RATE_SOURCES",
     "ActuatorLimits",
     "ActuatorsConfig",
     "ControllerConfig",
     "DisturbanceConfig",
     "ModelErrorConfig",
+    "RateSource",
     "SensorsConfig",
     "check_conditions",
 ]
@@ -33,6 +35,10 @@ ACTUATOR_LIMITS: tuple[ActuatorLimits, ...] = get_args(ActuatorLimits)
 
 
 _SCALE = Bound(0.1, 10.0)
+
+#: Values of ``sensors.rates``: a rate sensor, or the encoders' difference.
+RateSource = Literal["measured", "differentiated"]
+RATE_SOURCES: tuple[RateSource, ...] = get_args(RateSource)
 
 
 @dataclass(frozen=True)
@@ -75,6 +81,16 @@ class SensorsConfig:
     rate_noise: float = key(0.0, Real(Bound(0.0, 10.0, "rad/s")), "std [rad/s]")
     platform_noise: float = key(
         0.0, Real(Bound(0.0, 1.0)), "relative std of the odometry feedforward"
+    )
+    rates: RateSource = key(
+        "measured",
+        Choice(RATE_SOURCES),
+        "'measured' (a rate sensor) or 'differentiated' (from the encoder angles)",
+    )
+    rate_cutoff: float = key(
+        20.0,
+        Real(Bound(0.01, 100_000.0, "Hz")),
+        "cutoff of the differentiated rates' first-order low-pass [Hz]",
     )
 
 

@@ -17,6 +17,7 @@ from ..files import read_toml
 from ..keys import resolve_section
 from ..values import ARM_JOINTS
 from .conditions import check_conditions
+from .perception import check_perception
 from .schema import MAX_FRAMES, MAX_SAMPLES, Scenario
 
 __all__ = ["load_scenario", "require_output_limits", "resolve_scenario"]
@@ -121,6 +122,9 @@ def _cross_checks(scenario: Scenario) -> None:
         scenario.model_error,
         scenario.disturbance,
         scenario.arm.controller_model,
+    )
+    check_perception(
+        scenario.camera, scenario.estimator, scenario.controller, scenario.sensors
     )
     _motion_checks(scenario)
     duration = scenario.simulation.duration

@@ -31,6 +31,7 @@ from .conditions import (
     SensorsConfig,
 )
 from .motion import PlatformConfig, RobotConfig, TargetConfig
+from .perception import CameraConfig, EstimatorConfig
 
 __all__ = [
     "GAIN_CHOICES",
@@ -191,6 +192,8 @@ class Scenario:
         sensors: ``[sensors]``.
         model_error: ``[model_error]``.
         disturbance: ``[disturbance]``.
+        camera: ``[camera]`` (default: none).
+        estimator: ``[estimator]`` (default: the oracle).
         source: The file it was read from, or None (not a key).
     """
 
@@ -206,6 +209,8 @@ class Scenario:
     sensors: SensorsConfig = field(default_factory=SensorsConfig)
     model_error: ModelErrorConfig = field(default_factory=ModelErrorConfig)
     disturbance: DisturbanceConfig = field(default_factory=DisturbanceConfig)
+    camera: CameraConfig = field(default_factory=CameraConfig)
+    estimator: EstimatorConfig = field(default_factory=EstimatorConfig)
     source: str | None = field(default=None, compare=False)
 
     def gain_sets(self) -> tuple[GainSet, ...]:

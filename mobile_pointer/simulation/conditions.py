@@ -44,26 +44,57 @@ class Sensors:
     order (pan, tilt, pan rate, tilt rate, speed, yaw rate, acceleration,
     yaw acceleration), so the same seed gives the same run bit for bit.
 
+    With ``rates = "differentiated"`` (no rate sensor) the rates are the
+    measured (quantised, noisy) angles' difference over the tick, through a
+    first-order low-pass: ``r_k = r_(k-1) + a (d_k - r_(k-1))``, ``a = 1 -
+    exp(-2 pi f_c dt)`` (``rate_cutoff`` f_c, ``dt`` the tick); the first
+    tick's rates are 0 (no difference yet). The draws are the same.
+
     Args:
         config: ``[sensors]``.
+        rate: The controller's rate [Hz] (for the differentiated rates).
     """
 
-    def __init__(self, config: SensorsConfig) -> None:
+    def __init__(self, config: SensorsConfig, rate: float = 0.0) -> None:
         self.config = config
         self.step = math.tau / config.encoder_counts if config.encoder_counts else 0.0
         self.noisy = any((config.angle_noise, config.rate_noise, config.platform_noise))
         self.rng = np.random.default_rng(config.seed)
         self._draw = np.zeros(8)
+        self.differentiated = config.rates == "differentiated" and rate > 0.0
+        self._period = 1.0 / rate if rate > 0.0 else 0.0
+        self._alpha = -math.expm1(-math.tau * config.rate_cutoff * self._period)
+        self._last: tuple[float, float, float, float] | None = None
 
     @property
     def ideal(self) -> bool:
         """Whether the controller sees the exact state."""
-        return self.step == 0.0 and not self.noisy
+        return self.step == 0.0 and not self.noisy and not self.differentiated
 
     def measure(
         self, pan: float, tilt: float, pan_rate: float, tilt_rate: float
     ) -> ArmMeasurement:
         """The arm's measurement at one tick (draws this tick's noise)."""
+        measured = self._measure(pan, tilt, pan_rate, tilt_rate)
+        if not self.differentiated:
+            return measured
+        return self._differentiated(measured)
+
+    def _differentiated(self, measured: ArmMeasurement) -> ArmMeasurement:
+        """The rates from the angles' difference, low-pass filtered."""
+        pan, tilt = measured.pan, measured.tilt
+        last, alpha, period = self._last, self._alpha, self._period
+        if last is None:
+            pan_rate = tilt_rate = 0.0
+        else:
+            pan_rate = last[2] + alpha * ((pan - last[0]) / period - last[2])
+            tilt_rate = last[3] + alpha * ((tilt - last[1]) / period - last[3])
+        self._last = (pan, tilt, pan_rate, tilt_rate)
+        return ArmMeasurement(pan, tilt, pan_rate, tilt_rate)
+
+    def _measure(
+        self, pan: float, tilt: float, pan_rate: float, tilt_rate: float
+    ) -> ArmMeasurement:
         if self.noisy:
             self._draw = self.rng.standard_normal(8)
         if self.step:

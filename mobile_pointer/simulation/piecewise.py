@@ -22,6 +22,7 @@ from ..errors import UnstableLoopError
 from .closed_loop import ClosedLoop, HeldCommand, saturate_pair
 from .conditions import Sensors
 from .hybrid import HybridPlant
+from .perceived import Perception
 from .run import uniform_times
 from .segments import Segments
 from .stops import JointStops
@@ -86,6 +87,7 @@ def run_discrete(
     rtol: float,
     atol: float,
     stops: JointStops | None = None,
+    perception: Perception | None = None,
 ) -> DiscreteTrajectory:
     """Integrate the loop with the controller running at ``rate`` [Hz].
 
@@ -99,6 +101,8 @@ def run_discrete(
         rtol: Dormand-Prince relative tolerance.
         atol: Absolute tolerance.
         stops: The joints' stops (None: none, ``arm.joint_stops = false``).
+        perception: The camera and estimator, run at each tick before the
+            controller (None: no camera).
 
     Returns:
         The piecewise trajectory.
@@ -115,7 +119,10 @@ def run_discrete(
     for k, t0 in enumerate(ticks):
         loop.last_time = float(t0)
         measured = sensors.measure(*state.tolist())
-        seen = sensors.platform(loop.platform.state(float(t0)))
+        nominal = loop.platform.state(float(t0))
+        seen = sensors.platform(nominal)
+        if perception is not None:
+            perception.tick(float(t0), state, measured, seen, nominal)
         command = controller.step(float(t0), measured, seen)
         out.held.append(
             HeldCommand(command.tau_pan, command.tau_tilt, measured.pan, measured.tilt)

@@ -24,6 +24,7 @@ from .closed_loop import ClosedLoop
 from .conditions import Sensors
 from .hybrid import HybridPlant
 from .parts import LoopParts
+from .perceived import perception_for
 from .piecewise import run_discrete
 from .run import PanAxisCrossingError
 from .samples import HeldCommand, LoopSample, Sampled, sampled_run
@@ -62,6 +63,7 @@ class ReferencePath:
         x0 = [*sc.arm.initial_position, *sc.arm.initial_velocity]
         rate = sc.controller.rate
         parts.pointing.reset()  # no branch carried over from another run
+        pointing, perception = perception_for(parts)
         start = time.perf_counter()
         held: Callable[[float], HeldCommand | None] = _no_hold
         decided = None
@@ -70,17 +72,18 @@ class ReferencePath:
         try:
             if rate > 0.0:
                 ticks = math.ceil(sc.controller.latency * rate - 1e-9)
-                discrete = DiscreteController(parts.pointing, law, parts.limits, ticks)
+                discrete = DiscreteController(pointing, law, parts.limits, ticks)
                 trajectory = run_discrete(
                     loop,
                     discrete,
-                    Sensors(sc.sensors),
+                    Sensors(sc.sensors, rate),
                     rate,
                     duration,
                     x0,
                     sc.simulation.rtol,
                     sc.simulation.atol,
                     stops,
+                    perception,
                 )
                 held, nfev = trajectory.held_at, trajectory.rhs_evaluations
                 hybrid, dense = trajectory.hybrid, trajectory
@@ -117,6 +120,7 @@ class ReferencePath:
         except PointingSingularityError as exc:
             raise PanAxisCrossingError(loop.last_time) from exc
         robot = parts.robot
+        log = None if perception is None else perception.log()
         return sampled_run(
             times,
             np.array(rows, dtype=float),
@@ -128,7 +132,7 @@ class ReferencePath:
             decided,
             segments.at_stop(times),
             hybrid.record(duration),
-        )
+        )._replace(perception=log)
 
 
 def _sampled(

@@ -8,6 +8,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -17,6 +18,9 @@ from ..robot import JointLimits, Robot
 from ..scenario import Integrator, Scenario
 from ..values import Joints
 from .stops import StopRecord
+
+if TYPE_CHECKING:
+    from .perceived import PerceptionLog
 
 __all__ = ["PanAxisCrossingError", "Run", "uniform_times"]
 
@@ -74,6 +78,8 @@ class Run:
         cache_load_s: Importing and loading the compiled path in this
             process before the run, apart from ``wall_time_s`` [s] (0 if
             none: loaded already, or not needed).
+        perception: What the camera and the estimator did (None: no
+            camera); ``columns`` then also holds ``PERCEPTION_COLUMNS``.
     """
 
     name: GainSet
@@ -98,6 +104,7 @@ class Run:
     method: Integrator = "RK45"
     method_reason: str = "simulation.method"
     cache_load_s: float = 0.0
+    perception: PerceptionLog | None = field(default=None, repr=False, compare=False)
 
     @property
     def controller_rate(self) -> float:

@@ -26,6 +26,7 @@ from ..scenario.schema import SimulationConfig
 from ..values import ARM_JOINTS, Joints
 from .methods import Choice, Integrators, integration_path, with_method
 from .parts import loop_parts
+from .perceived_rows import PERCEPTION_COLUMNS, perception_columns
 from .run import PanAxisCrossingError, Run, uniform_times
 from .samples import CSV_COLUMNS, Sampled
 from .stiffness import RK45_STABILITY, rk45_estimate
@@ -193,6 +194,10 @@ class PointingSimulation:
             np.column_stack([columns[k] for k in CONFIGURATION_NAMES]),
             np.column_stack([columns[f"target_{axis}"] for axis in "xyz"]),
         )
+        names = CSV_COLUMNS
+        if sampled.perception is not None:
+            columns.update(perception_columns(sampled.perception, self.robot, columns))
+            names = (*CSV_COLUMNS, *PERCEPTION_COLUMNS)
         platform, target = self.parts.platform, self.parts.target
 
         def configuration(t: float) -> np.ndarray:
@@ -203,7 +208,7 @@ class PointingSimulation:
         return Run(
             name=name,
             schedule=schedule,
-            columns={k: columns[k] for k in CSV_COLUMNS},
+            columns={k: columns[k] for k in names},
             horizon=sc.gains.horizon,
             error_at_tf=Joints(sampled.at_tf.pan_error, sampled.at_tf.tilt_error),
             e_max=Joints(sc.gains.pan.e_max, sc.gains.tilt.e_max),
@@ -231,6 +236,7 @@ class PointingSimulation:
             method=choice.method,
             method_reason=choice.reason,
             cache_load_s=load_s,
+            perception=sampled.perception,
         )
 
 

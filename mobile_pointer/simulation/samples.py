@@ -10,12 +10,15 @@ columns, the platform's demands and the time out of reach.
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import Any, Generic, NamedTuple, TypeVar
+from typing import TYPE_CHECKING, Any, Generic, NamedTuple, TypeVar
 
 import numpy as np
 
 from ..motion import PlatformDemands, peak_demands
 from .stops import StopRecord
+
+if TYPE_CHECKING:
+    from .perceived import PerceptionLog
 
 __all__ = [
     "COLUMN",
@@ -157,6 +160,7 @@ class Sampled(NamedTuple):
         unreachable_samples: Output samples with the target out of range.
         platform: The platform's demands.
         stops: What the joint stops did.
+        perception: What the camera and the estimator did (None: no camera).
     """
 
     columns: dict[str, np.ndarray]
@@ -167,6 +171,7 @@ class Sampled(NamedTuple):
     unreachable_samples: int
     platform: PlatformDemands
     stops: StopRecord = StopRecord()
+    perception: PerceptionLog | None = None
 
 
 def sampled_run(

@@ -17,19 +17,22 @@ from typing import Any
 from ..simulation import Run
 from .error_plot import draw_errors
 from .path_plot import draw_path, target_moves
+from .perception_plot import draw_perception
 from .state_plot import draw_states
 from .torque_plot import EARLY, draw_torques
 
-__all__ = ["EARLY", "FIGURES", "draw_figures", "save_figures"]
+__all__ = ["EARLY", "FIGURES", "PERCEPTION_FIGURE", "draw_figures", "save_figures"]
 
 #: File names written by :func:`save_figures`.
 FIGURES = ("path.png", "states.png", "torques.png", "errors.png")
+#: Written besides them when the camera is on (:mod:`.perception_plot`).
+PERCEPTION_FIGURE = "perception.png"
 
 
 def draw_figures(
     runs: Mapping[str, Run] | Run, target: tuple[float, ...] | None = None
 ) -> dict[str, Any]:
-    """The four figures, by file name (``FIGURES``).
+    """The four figures by file name (``FIGURES``), and ``perception.png``.
 
     Args:
         runs: Runs by gain-set name (the same platform path), or one run.
@@ -42,7 +45,7 @@ def draw_figures(
         ``"pan rate"``, ``"tilt rate"``; in ``torques.png`` the start-up
         panels ``"pan, first 0.3 s"``; in ``errors.png`` ``"line of
         sight"``; a moving target adds the ``"target"`` panel to
-        ``states.png``.
+        ``states.png``; ``PERCEPTION_FIGURE`` only when the camera is on.
     """
     if isinstance(runs, Run):
         runs = {runs.name: runs}
@@ -50,12 +53,15 @@ def draw_figures(
     if target is None:
         target = tuple(float(v) for v in first.target(0.0))
     horizon = first.horizon
-    return {
+    figures = {
         "path.png": draw_path(first, target),
         "states.png": draw_states(runs, horizon, target_moves(first)),
         "torques.png": draw_torques(runs, horizon),
         "errors.png": draw_errors(runs, horizon),
     }
+    if all(run.perception is not None for run in runs.values()):
+        figures[PERCEPTION_FIGURE] = draw_perception(runs, horizon)
+    return figures
 
 
 def save_figures(
@@ -63,7 +69,7 @@ def save_figures(
     target: tuple[float, ...] | None,
     out_dir: Path,
 ) -> list[Path]:
-    """Write the four figures of :func:`draw_figures` into ``out_dir``.
+    """Write the figures of :func:`draw_figures` into ``out_dir``.
 
     Args:
         runs: Runs by gain-set name (the same platform path), or one run.
@@ -71,10 +77,10 @@ def save_figures(
         out_dir: Existing directory.
 
     Returns:
-        The paths written, in ``FIGURES`` order.
+        The paths written, in ``FIGURES`` order (then ``PERCEPTION_FIGURE``).
     """
     figures = draw_figures(runs, target)
-    paths = [out_dir / name for name in FIGURES]
-    for name, path in zip(FIGURES, paths, strict=True):
+    paths = [out_dir / name for name in figures]
+    for name, path in zip(figures, paths, strict=True):
         figures[name].savefig(path, dpi=110)
     return paths

@@ -44,6 +44,21 @@ PAYLOAD = {"model_error": {"payload_mass": 1.5}}
 #: The plant without joint stops (the payload's tilt then sags past its stop).
 NO_STOPS = {"arm": {"joint_stops": False}}
 DISTURBED = {"disturbance": {"yaw_acceleration": 2.0, "yaw_frequency": 0.7}}
+#: A walker the camera sees from t = 0 (the arm starts pointing at it), at
+#: 50 frames/s with 1 px noise, estimated at a 100 Hz controller's ticks.
+SEEN = {
+    **RATE,
+    "target": {
+        "kind": "velocity",
+        "position": [5.0, 3.0, 2.0],
+        "velocity": [-0.3, 0.2, 0],
+    },
+    "arm": {"initial_position": [0.5404195002705842, 0.2598143905440296]},
+    "camera": {"rate": 50.0, "pixel_noise": 1.0, "depth_noise": 0.001},
+    "estimator": {"kind": "constant_velocity"},
+}
+SEEN_CA = {**SEEN, "estimator": {"kind": "constant_acceleration"}}
+DIFFERENTIATED = {**RATE, "sensors": {"rates": "differentiated"}}
 
 #: Values the generic rule below would not make meaningful: (value, context).
 VALUES: dict[str, list[tuple[Any, dict[str, Any]]]] = {
@@ -133,6 +148,28 @@ VALUES: dict[str, list[tuple[Any, dict[str, Any]]]] = {
     "model_error.payload_distance": [(0.2, PAYLOAD), (0.2, {**PAYLOAD, **NO_STOPS})],
     "disturbance.yaw_acceleration": [(2.0, DISTURBED)],
     "disturbance.yaw_frequency": [(0.7, DISTURBED)],
+    "sensors.rates": [("differentiated", RATE)],
+    "sensors.rate_cutoff": [(30.0, DIFFERENTIATED)],
+    "camera.rate": [(50.0, RATE), (25.0, SEEN)],
+    "camera.latency": [(0.03, SEEN)],
+    "camera.image_size": [([320.0, 240.0], SEEN)],
+    "camera.focal_length": [(400.0, SEEN)],
+    "camera.pixel_noise": [(2.0, SEEN)],
+    "camera.depth_noise": [(0.002, SEEN)],
+    "camera.dropout": [(0.3, SEEN)],
+    "camera.seed": [(3, SEEN)],
+    "estimator.kind": [
+        ("constant_velocity", {**SEEN, "estimator": {}}),
+        ("constant_acceleration", {**SEEN, "estimator": {}}),
+    ],
+    "estimator.acceleration_noise": [(0.5, SEEN)],
+    "estimator.position_std": [(0.05, SEEN)],
+    "estimator.velocity_std": [(0.5, SEEN)],
+    "estimator.acceleration_std": [(0.5, SEEN_CA)],
+    "estimator.max_coast": [
+        (0.05, {**SEEN, "camera": {**SEEN["camera"], "dropout": 0.6}})
+    ],
+    "estimator.feedforward": [(False, SEEN)],
 }
 
 

@@ -25,6 +25,13 @@ TOLERANCE = {
     "tau_tilt_decided": 1e-7,
     "pan_acc": 1e-6,
     "tilt_acc": 1e-6,
+    # Perception (camera on): pixels are f = 525 px per radian of the state's
+    # error; the estimate takes the detections through the measured pose.
+    "u": 1e-6,
+    "v": 1e-6,
+    "pixel_error": 1e-6,
+    **{f"target_est_{a}": 1e-8 for a in "xyz"},
+    **{f"target_est_v{a}": 1e-7 for a in "xyz"},
 }
 
 
@@ -54,7 +61,11 @@ def assert_same_run(reference, fast):
         tolerance = (
             1e4 * TOLERANCE.get(column, rounding) if column in TOLERANCE else rounding
         )
-        difference = np.max(np.abs(fast.columns[column] - values))
+        missing = np.isnan(values)  # no detection, no estimate yet
+        assert np.array_equal(np.isnan(fast.columns[column]), missing), column
+        difference = np.max(
+            np.abs(fast.columns[column] - values), initial=0.0, where=~missing
+        )
         assert difference <= tolerance, (column, difference)
     for joint in ("pan", "tilt"):
         assert getattr(fast.error_at_tf, joint) == pytest.approx(

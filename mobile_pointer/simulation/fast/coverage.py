@@ -132,6 +132,37 @@ COVERAGE: dict[str, Check] = {
         "sensors.angle_noise",
         "sensors.rate_noise",
         "sensors.platform_noise",
+        "sensors.rates",
+        "sensors.rate_cutoff",
+    ),
+    # Perception runs at the controller's ticks (the scenario refuses it
+    # without a rate), in the Python tick code both paths share.
+    **_keys(
+        *(
+            f"camera.{name}"
+            for name in (
+                "rate",
+                "latency",
+                "image_size",
+                "focal_length",
+                "pixel_noise",
+                "depth_noise",
+                "dropout",
+                "seed",
+            )
+        ),
+        *(
+            f"estimator.{name}"
+            for name in (
+                "kind",
+                "acceleration_noise",
+                "position_std",
+                "velocity_std",
+                "acceleration_std",
+                "max_coast",
+                "feedforward",
+            )
+        ),
     ),
     **_keys(
         "model_error.mass_scale",

@@ -20,6 +20,7 @@ from ...robot import PaperRobot
 from ..closed_loop import saturate_pair
 from ..conditions import Sensors
 from ..parts import LoopParts
+from ..perceived import PerceptionLog, perception_for
 from ..piecewise import unstable_loop
 from ..run import PanAxisCrossingError, uniform_times
 from ..samples import COLUMN, HeldCommand, Sampled, sampled_run
@@ -133,7 +134,7 @@ class FastPath:
             None if tick is None else np.array(tick.controller.decided, dtype=float),
             solution.at_stop(times),
             solution.record(sc.simulation.duration),
-        )
+        )._replace(perception=None if tick is None else tick.log())
 
 
 def _stops(parts: LoopParts) -> np.ndarray | None:
@@ -149,17 +150,19 @@ def _stops(parts: LoopParts) -> np.ndarray | None:
 class _Ticks:
     """The discrete controller at each tick, as ``run_discrete`` runs it.
 
-    Sensors, pointing IK, control law and latency in Python, from the
-    reference path's own classes; the torque is held and saturated.
+    Sensors, perception (camera, estimator), pointing IK, control law and
+    latency in Python, from the reference path's own classes; the torque is
+    held and saturated.
     """
 
     def __init__(self, parts: LoopParts, schedule: GainSchedule) -> None:
         sc = parts.scenario
         law = controller_for_law(sc.controller.law, parts.controller_dynamics, schedule)
         latency = math.ceil(sc.controller.latency * sc.controller.rate - 1e-9)
-        self.controller = DiscreteController(parts.pointing, law, parts.limits, latency)
+        pointing, self.perception = perception_for(parts)
+        self.controller = DiscreteController(pointing, law, parts.limits, latency)
         self.controller.reset()
-        self.sensors = Sensors(sc.sensors)
+        self.sensors = Sensors(sc.sensors, sc.controller.rate)
         self.platform = parts.platform
         self.torque_limits = parts.torque_limits
         self.held: list[HeldCommand] = []
@@ -168,7 +171,10 @@ class _Ticks:
     def __call__(self, t: float, state: np.ndarray) -> tuple[float, float]:
         self.last_time = t
         measured = self.sensors.measure(*state.tolist())
-        seen = self.sensors.platform(self.platform.state(t))
+        nominal = self.platform.state(t)
+        seen = self.sensors.platform(nominal)
+        if self.perception is not None:
+            self.perception.tick(t, state, measured, seen, nominal)
         command = self.controller.step(t, measured, seen)
         self.held.append(
             HeldCommand(command.tau_pan, command.tau_tilt, measured.pan, measured.tilt)
@@ -177,6 +183,10 @@ class _Ticks:
         if self.torque_limits is not None:
             torque = saturate_pair(*torque, self.torque_limits)
         return torque
+
+    def log(self) -> PerceptionLog | None:
+        """What perception did (None: no camera)."""
+        return None if self.perception is None else self.perception.log()
 
     def held_at(self, ticks: np.ndarray, times: np.ndarray) -> np.ndarray:
         """The held command and its measured angles at each time, (n, 4)."""
