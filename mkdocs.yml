@@ -34,6 +34,7 @@ nav:
       - Robots: robots.md
       - Motion: motion.md
       - Robustness: robustness.md
+      - Perception: perception.md
       - Sweeps: sweeps.md
   - The paper:
       - Derivations: derivations.md

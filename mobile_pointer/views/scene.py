@@ -23,6 +23,21 @@ their URDF colours), so the picture is the model. Node names are stable
 ``mobile_pointer/target_path``            the target's path (when it moves)
 ``mobile_pointer/path``                   the platform's path (dark line)
 ``mobile_pointer/ground``                 a grid on the ground (grey lines)
+``mobile_pointer/camera_frustum``         camera on only
+                                          (:mod:`~.perception_scene`): the
+                                          camera frame (z: the optical axis,
+                                          x: image right, y: image down) at
+                                          the pointing frame's origin, scaled
+                                          by 0.3 times the distance to the
+                                          target; its child ``lines``
+                                          (yellow) is the pyramid whose base,
+                                          at depth 1 before the scale, spans
+                                          the image's half-angles
+``mobile_pointer/target_estimate``        camera on only: the IK's target at
+                                          the last tick (translucent cyan
+                                          sphere, 1.5 times the target's
+                                          radius), the truth for the oracle;
+                                          scale 1e-6 while the target is lost
 ========================================  =====================================
 
 Poses are world poses relative to the ``mobile_pointer`` node. meshcat
@@ -50,6 +65,7 @@ from ..robot import PaperRobot, Robot
 from ..simulation import Run
 from ._meshcat import Animation, meshcat, mg
 from .camera import follow, ground_grid, three_position
+from .perception_scene import PerceptionOverlay
 from .visuals import Y_TO_X, animated_links, material, translation, visual_objects
 
 __all__ = ["LINK_JOINTS", "ROOT", "PointingScene"]
@@ -113,6 +129,8 @@ class PointingScene:
         #: Radius of the target sphere [m]: about 1/140 of its farthest
         #: distance (visible from the path), from 0.1 m to 1 m (the paper's).
         self.target_radius = float(np.clip(self.farthest / 140.0, 0.1, 1.0))
+        #: The camera's frustum and the estimate (``for_run``, camera on).
+        self.overlay: PerceptionOverlay | None = None
 
     @classmethod
     def for_run(cls, robot: Robot, target: Target, run: Run) -> PointingScene:
@@ -124,12 +142,15 @@ class PointingScene:
         c = run.columns
         path = np.column_stack([c["x"], c["y"]])
         if run.target is None:
-            return cls(robot, target, path)
-        if "target_x" in c:
-            points = np.column_stack([c["target_x"], c["target_y"], c["target_z"]])
+            scene = cls(robot, target, path)
         else:
-            points = np.array([run.target(float(t)) for t in c["t"]])
-        return cls(robot, run.target, path, points)
+            if "target_x" in c:
+                points = np.column_stack([c[f"target_{a}"] for a in "xyz"])
+            else:
+                points = np.array([run.target(float(t)) for t in c["t"]])
+            scene = cls(robot, run.target, path, points)
+        scene.overlay = PerceptionOverlay.for_run(robot, run, scene.target_radius)
+        return scene
 
     def visuals(self) -> list[tuple[str, mg.Geometry, np.ndarray, Sequence[float]]]:
         """``(node, geometry, placement in the node frame, rgba)`` per visual.
@@ -172,6 +193,8 @@ class PointingScene:
             vis[f"{ROOT}/target_path"].set_object(_polyline(self.target_path, 0xB040B0))
         ground = np.vstack([self.path_xy, self.target_path[:, :2]])
         vis[f"{ROOT}/ground"].set_object(ground_grid(ground))
+        if self.overlay is not None:
+            self.overlay.draw(vis)
         for fixed in ("/Grid", "/Axes"):  # the world slides under them
             vis[fixed].set_property("visible", False)
 
@@ -201,6 +224,8 @@ class PointingScene:
             out[CAMERA_RAY] = pose
         if self.moving:
             out[TARGET_NODE] = translation(*target)
+        if self.overlay is not None:
+            out.update(self.overlay.poses(q, target, t))
         return out
 
     def show(self, vis: meshcat.Visualizer, q: np.ndarray, t: float = 0.0) -> None:
@@ -257,6 +282,7 @@ class PointingScene:
         """
         animation = Animation(default_framerate=frame_rate)
         scaled = {CAMERA_RAY} | ({TO_TARGET} if self.scaled_line else set())
+        scaled |= self.overlay.scaled if self.overlay is not None else set()
         qs = [configuration(float(t)) for t in times]
         centres, eyes = self.camera(qs, times, smooth=max(1, round(frame_rate / 2)))
         self._set_far(vis, eyes, times)
