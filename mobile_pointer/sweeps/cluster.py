@@ -24,6 +24,7 @@ __all__ = [
     "CONNECT_TIMEOUT",
     "MAX_FRAME_BYTES",
     "WORKER_BYTES",
+    "WORKER_CONFIG",
     "check_scheduler",
     "client_for",
     "max_workers",
@@ -38,6 +39,8 @@ WORKER_BYTES = 250 * 2**20
 #: Most workers per core (more only wait for the same cores).
 WORKERS_PER_CORE = 2
 _HANDSHAKE_BYTES = 1 << 16
+#: Dask settings of the local workers (passed on by their nannies).
+WORKER_CONFIG = {"distributed.worker.profile.enabled": False}
 
 
 def _available_memory() -> int:
@@ -157,12 +160,17 @@ def client_for(scheduler: str | None, workers: int | None) -> tuple[Any, Any]:
         client = Client(scheduler, timeout=f"{CONNECT_TIMEOUT}s")
         client.wait_for_workers(1, timeout=60)
         return client, None
-    cluster = LocalCluster(
-        n_workers=check_workers(workers),
-        threads_per_worker=1,
-        processes=True,
-        host="127.0.0.1",
-        dashboard_address="127.0.0.1:0",
-        silence_logs=logging.ERROR,
-    )
+    import dask
+
+    # The workers' statistical profiler samples the running case's stack
+    # every 10 ms (for the dashboard's profile page): a few % of each case.
+    with dask.config.set(WORKER_CONFIG):
+        cluster = LocalCluster(
+            n_workers=check_workers(workers),
+            threads_per_worker=1,
+            processes=True,
+            host="127.0.0.1",
+            dashboard_address="127.0.0.1:0",
+            silence_logs=logging.ERROR,
+        )
     return Client(cluster), cluster

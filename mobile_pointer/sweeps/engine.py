@@ -2,15 +2,17 @@
 
 The default cluster has one single-threaded worker process per core and
 listens on 127.0.0.1 only: scheduler, workers, nannies and the dashboard
-(Dask's dashboard would otherwise listen on 0.0.0.0:8787). Cases go in
-batches, one engine task each, so the engine's cost per case stays small;
-each finished batch is one Parquet chunk. A batch whose worker died is run
-again by the scheduler (or resubmitted here), so every case is stored once.
+(Dask's dashboard would otherwise listen on 0.0.0.0:8787). Before any case
+is dispatched the client compiles the compiled loop if its cache is cold
+(:mod:`.warm`), and each worker loads its imports, robot and compiled code
+once (``warmup_s``). Cases then go in batches, one engine task each
+(:mod:`.dispatch`), and each finished batch is one Parquet chunk. A batch
+whose worker died is run again by the scheduler (or resubmitted here), so
+every case is stored once.
 """
 
 from __future__ import annotations
 
-import math
 import sys
 import time
 from dataclasses import dataclass, field
@@ -21,18 +23,17 @@ import pyarrow as pa
 
 from .cases import Case
 from .cluster import client_for
-from .metrics import BASE_COLUMNS, METRIC_COLUMNS, run_batch
+from .dispatch import dispatch, task_of, warm_workers
+from .metrics import BASE_COLUMNS, METRIC_COLUMNS
 from .progress import Progress
 from .spec import SweepSpec
 from .store import ResultStore
+from .warm import compile_on_client
 
 __all__ = ["EngineOptions", "SweepOutcome", "open_store", "row_schema", "run_sweep"]
 
-#: Most cases per task when the sweep file does not say (about 7 s of 10-s runs).
-MAX_BATCH = 50
-#: Times a batch is resubmitted after its workers died before it is recorded
-#: as failed.
-RESUBMITS = 2
+#: A case as a worker's task (kept here for the tests and benchmarks).
+_task = task_of
 
 
 @dataclass
@@ -66,6 +67,10 @@ class SweepOutcome:
         dashboard: The dashboard's link ("" if none).
         wall_time_s: Time from the cluster's start to the last chunk [s].
         startup_s: Time to start (or reach) the cluster [s].
+        warmup_s: Time for the workers to load their imports, robot and
+            compiled code, once each, side by side [s].
+        compile_s: Time the client spent compiling the compiled loop on a
+            cold cache, before the cluster started [s] (0: none).
         batches: Rows of each chunk written.
     """
 
@@ -77,6 +82,8 @@ class SweepOutcome:
     dashboard: str = ""
     wall_time_s: float = 0.0
     startup_s: float = 0.0
+    warmup_s: float = 0.0
+    compile_s: float = 0.0
     batches: list[int] = field(default_factory=list)
 
 
@@ -96,36 +103,6 @@ def row_schema(cases: list[Case]) -> pa.Schema:
         (k, _arrow_type(v)) for k, v in (cases[0].inputs if cases else {}).items()
     ]
     return pa.schema([*BASE_COLUMNS, *inputs, *METRIC_COLUMNS])
-
-
-def _task(case: Case, spec: SweepSpec) -> dict[str, Any]:
-    return {
-        "case": case.index,
-        "id": case.id,
-        "gains": case.gains,
-        "scenario": case.scenario,
-        "source": spec.source,
-        "inputs": case.inputs,
-        "error": case.error,
-        "gains_only": spec.gains_only,
-    }
-
-
-def _batches(todo: list[Case], size: int) -> list[list[Case]]:
-    return [todo[i : i + size] for i in range(0, len(todo), size)]
-
-
-def _failed_rows(batch: list[Case], reason: str) -> list[dict[str, Any]]:
-    return [
-        {
-            "case": c.index,
-            "case_id": c.id,
-            "gains": c.gains,
-            **c.inputs,
-            "error": reason,
-        }
-        for c in batch
-    ]
 
 
 def open_store(spec: SweepSpec, cases: list[Case], out: str | Path) -> ResultStore:
@@ -167,8 +144,6 @@ def run_sweep(
 def _run(
     spec: SweepSpec, cases: list[Case], store: ResultStore, options: EngineOptions
 ) -> SweepOutcome:
-    from distributed import as_completed
-
     stream = options.stream if options.stream is not None else sys.stderr
     done = store.done_ids()
     unique = {c.id: c for c in reversed(cases)}  # the first case of each id
@@ -179,48 +154,30 @@ def _run(
     if not todo:
         print(f"all {len(unique)} cases already stored in {store.folder}", file=stream)
         return outcome
+    if not spec.gains_only:
+        outcome.compile_s = compile_on_client(todo, spec.source, stream)
     start = time.perf_counter()
     client, cluster = client_for(options.scheduler, options.workers)
     outcome.startup_s = time.perf_counter() - start
     try:
         outcome.scheduler = client.scheduler.address
         outcome.dashboard = client.dashboard_link or ""
-        outcome.workers = len(client.scheduler_info()["workers"])
+        workers = list(client.scheduler_info()["workers"])
+        outcome.workers = len(workers)
         print(
             f"scheduler {outcome.scheduler}, {outcome.workers} workers, "
             f"dashboard {outcome.dashboard}",
             file=stream,
         )
-        size = spec.batch or max(
-            1, min(MAX_BATCH, math.ceil(len(todo) / (4 * outcome.workers)))
-        )
+        first = next((c for c in todo if not c.error), todo[0])  # one that runs
+        outcome.warmup_s = warm_workers(client, workers, task_of(first, spec))
         progress = Progress(len(todo), stream, options.interval)
-        batches: dict[str, tuple[list[Case], int]] = {}
 
-        def submit(batch: list[Case], key: str, tries: int) -> Any:
-            tasks = [_task(c, spec) for c in batch]
-            future = client.submit(run_batch, tasks, key=key, pure=False)
-            batches[future.key] = (batch, tries)
-            return future
+        def stored(count: int, failed: int) -> None:
+            outcome.batches.append(count)
+            progress.update(count, failed)
 
-        pending = as_completed(
-            [
-                submit(b, f"sweep-{b[0].id[:16]}-{k}", 0)
-                for k, b in enumerate(_batches(todo, size))
-            ]
-        )
-        for future in pending:
-            batch, tries = batches.pop(future.key)
-            if future.status == "finished":
-                rows = future.result()
-            elif tries < RESUBMITS:  # its workers died too often
-                pending.add(submit(batch, f"{future.key}-r{tries + 1}", tries + 1))
-                continue
-            else:
-                rows = _failed_rows(batch, f"engine: {future.exception()!r}")
-            store.write(rows)
-            outcome.batches.append(len(rows))
-            progress.update(len(rows), sum(1 for r in rows if r.get("error")))
+        dispatch(client, spec, todo, store, outcome.workers, stored)
         progress.close()
         outcome.ran = len(todo)
     except KeyboardInterrupt:

@@ -2,10 +2,20 @@
 
 Columns are fixed (``METRIC_COLUMNS``) so every Parquet chunk has one schema;
 a metric a case does not have (a failed case, a gains-only sweep) is null.
+
+What a case's inputs do not change is built once per worker process and
+reused: the robot (``scenario.robot_for``), the compiled loop
+(:mod:`.warm`), the target's and platform's motion tables (the scenario's
+own caches), and a gains-only case's design of its one gain set, keyed on
+its ``[gains]`` section (all a design reads). A simulated case runs one gain set, so its
+scenario's ``simulation.gains`` is set to it: ``"auto"`` weighs (and
+designs) that set alone, not the Riccati gains of a set it never runs. A
+batch's rows travel back as one Arrow record batch (:func:`run_arrow`).
 """
 
 from __future__ import annotations
 
+import functools
 import math
 import os
 import socket
@@ -14,13 +24,24 @@ from typing import Any
 
 import pyarrow as pa
 
-from ..control import GainSet
+from ..control import FiniteHorizonGains, GainSchedule, GainSet
 from ..results import RunSummary, summarize
-from ..scenario import GainReport, Scenario, gain_report, resolve_scenario, robot_for
+from ..scenario import Scenario, design_gains, resolve_scenario, robot_for
 from ..simulation import PointingSimulation
 from ..values import ARM_JOINTS
+from .warm import load_in_worker
 
-__all__ = ["BASE_COLUMNS", "METRIC_COLUMNS", "case_row", "run_batch"]
+__all__ = [
+    "BASE_COLUMNS",
+    "METRIC_COLUMNS",
+    "case_row",
+    "run_arrow",
+    "run_batch",
+    "warm_worker",
+]
+
+#: Gain designs a worker keeps (gains-only sweeps), by ``[gains]`` section.
+DESIGNS_KEPT = 256
 
 _PER_JOINT = (
     "error_at_tf",
@@ -96,19 +117,56 @@ def case_row(summary: RunSummary) -> dict[str, Any]:
     return row
 
 
-def _gains_row(report: GainReport, name: GainSet, scenario: Scenario) -> dict[str, Any]:
+def _gains_row(scenario: Scenario, name: GainSet) -> dict[str, Any]:
+    """K_p, K_v and e_max of each joint (a gains-only case's row).
+
+    Constant gains as designed; finite-horizon gains at t = 0, sampled as
+    ``gain_report`` samples them (on its 11 times), so the same bits.
+    """
+    schedule = _design(scenario, name)
+    horizon = scenario.gains.horizon
+    times = [horizon * k / 10 for k in range(11)]
     row: dict[str, Any] = {}
     for joint in ARM_JOINTS:
-        if name == "riccati_finite":
-            series = getattr(report.riccati_finite, joint)
-            kp, kv = series.kp[0], series.kv[0]
-        else:
-            gains = getattr(getattr(report, name), joint)
-            kp, kv = gains.kp, gains.kv
-        row[f"kp.{joint}"] = float(kp)
-        row[f"kv.{joint}"] = float(kv)
+        gains = getattr(schedule, joint)
+        if isinstance(gains, FiniteHorizonGains):
+            gains = gains.sample(times)[0]
+        row[f"kp.{joint}"] = float(gains.kp)
+        row[f"kv.{joint}"] = float(gains.kv)
         row[f"e_max.{joint}"] = scenario.joint_gains(joint).e_max
     return row
+
+
+_DESIGNS: dict[tuple[Any, str], GainSchedule] = {}
+
+
+def _design(scenario: Scenario, name: GainSet) -> GainSchedule:
+    """The gain set of a scenario, designed once per ``[gains]`` section.
+
+    A design reads the scenario's ``[gains]`` alone (a frozen, hashable
+    section), so the cases that share one share its design.
+    """
+    key = (scenario.gains, name)
+    schedule = _DESIGNS.get(key)
+    if schedule is None:
+        if len(_DESIGNS) >= DESIGNS_KEPT:
+            _DESIGNS.clear()
+        schedule = _DESIGNS[key] = design_gains(scenario, name)
+    return schedule
+
+
+@functools.cache
+def _host() -> str:
+    return socket.gethostname()
+
+
+def _one_gain_set(task: dict[str, Any]) -> dict[str, Any]:
+    """The case's scenario with ``simulation.gains`` its one gain set."""
+    data = task["scenario"]
+    if task["gains_only"]:
+        return data
+    simulation = {**data.get("simulation", {}), "gains": task["gains"]}
+    return {**data, "simulation": simulation}
 
 
 def run_case(task: dict[str, Any]) -> dict[str, Any]:
@@ -124,9 +182,9 @@ def run_case(task: dict[str, Any]) -> dict[str, Any]:
     try:
         if task["error"]:
             raise ValueError(task["error"])
-        scenario = resolve_scenario(task["scenario"], task["source"])
+        scenario = resolve_scenario(_one_gain_set(task), task["source"])
         if task["gains_only"]:
-            row.update(_gains_row(gain_report(scenario), task["gains"], scenario))
+            row.update(_gains_row(scenario, task["gains"]))
         else:
             simulation = PointingSimulation(robot_for(scenario), scenario)
             row.update(case_row(summarize(simulation.run(task["gains"]))))
@@ -137,7 +195,7 @@ def run_case(task: dict[str, Any]) -> dict[str, Any]:
             else f"{type(exc).__name__}: {exc}"
         )
     row["wall_time_s"] = time.perf_counter() - start
-    row["worker"] = f"{socket.gethostname()}:{os.getpid()}"
+    row["worker"] = f"{_host()}:{os.getpid()}"
     for name, value in list(row.items()):
         if isinstance(value, float) and not math.isfinite(value):
             row[name] = None
@@ -145,5 +203,38 @@ def run_case(task: dict[str, Any]) -> dict[str, Any]:
 
 
 def run_batch(tasks: list[dict[str, Any]]) -> list[dict[str, Any]]:
-    """The rows of a batch of cases (one engine task)."""
+    """The rows of a batch of cases (the compiled loop loaded first, once)."""
+    load_in_worker(tasks)
     return [run_case(task) for task in tasks]
+
+
+def run_arrow(tasks: list[dict[str, Any]], schema: pa.Schema) -> pa.RecordBatch:
+    """The rows of a batch as one Arrow record batch of ``schema`` (a task).
+
+    About half the bytes of the rows as dictionaries, and the store writes
+    it as it comes.
+    """
+    return pa.RecordBatch.from_pylist(run_batch(tasks), schema=schema)
+
+
+def warm_worker(tasks: list[dict[str, Any]]) -> float:
+    """Load, in this worker, what its first case would: a warm-up task.
+
+    The imports (unpickling this function; pyarrow's own at its first
+    conversion), the compiled loop if a task may use it, and the first
+    task's robot; a task that cannot be resolved loads no robot (its case
+    reports why when it runs).
+
+    Returns:
+        The seconds it took in the worker [s].
+    """
+    start = time.perf_counter()
+    load_in_worker(tasks)
+    # pyarrow imports pandas at its first conversion (0.4 s): here, not in a batch
+    pa.RecordBatch.from_pylist([{"case": 0}], schema=pa.schema(BASE_COLUMNS[:1]))
+    for task in tasks[:1]:
+        try:
+            robot_for(resolve_scenario(task["scenario"], task["source"]))
+        except Exception:  # the case itself reports it
+            pass
+    return time.perf_counter() - start

@@ -1,25 +1,22 @@
-"""Global sensitivity: Sobol' indices of a metric over the uniform axes (SALib).
+"""Global sensitivity of a metric over the uniform axes (SALib): Sobol' or Morris.
 
 ``design = "saltelli"`` with ``samples = N`` (a power of 2) samples the
-``uniform`` axes' ranges with Saltelli's scheme
-(``SALib.sample.sobol.sample``, first and total order only: ``N * (D + 2)``
-cases for ``D`` varying components; a component with ``low == high`` is
-fixed, not an input). Each input is uniform on its range and independent of
-the others, so other axis kinds are refused naming their key: a ``normal`` or
-``choice`` axis has no range to sample, a grid (``values``) would need one
-analysis per grid point. One gain set, simulated (not ``gains_only``).
-
-After the run, ``SALib.analyze.sobol.analyze`` estimates the first-order
-(``S1``) and total (``ST``) indices of ``metric`` (default
-``worst_error_ratio``) with 95 % bootstrap half-widths. A failed case is not
-filled (any fill would bias the indices): the analysis is refused, naming it.
+``uniform`` axes with Saltelli's scheme (``SALib.sample.sobol``, first and
+total order: ``N (D + 2)`` cases for ``D`` varying components; ``low ==
+high`` is fixed, not an input); ``SALib.analyze.sobol`` then estimates the
+``S1`` and ``ST`` indices of ``metric`` (default ``worst_error_ratio``) with
+95 % bootstrap half-widths. ``design = "morris"`` screens the same inputs
+with elementary effects (:mod:`.morris`). Inputs are independent uniforms,
+so ``normal``, ``choice`` and grid axes are refused naming their key; one
+gain set, simulated. A failed case is not filled (any fill would bias the
+indices): the analysis is refused, naming it.
 """
 
 from __future__ import annotations
 
 import csv
 import math
-from collections.abc import Iterator, Sequence
+from collections.abc import Iterator
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -27,6 +24,8 @@ import numpy as np
 
 from ..errors import SweepFileError
 from .axes import Axis
+from .morris import MIN_TRAJECTORIES, morris_indices, morris_sample
+from .saltelli import CONFIDENCE, RESAMPLES, saltelli_sample, sobol_indices
 
 if TYPE_CHECKING:
     import pyarrow as pa
@@ -38,6 +37,7 @@ __all__ = [
     "CONFIDENCE",
     "RESAMPLES",
     "check_design",
+    "design_sample",
     "design_settings",
     "saltelli_sample",
     "sobol_indices",
@@ -45,10 +45,6 @@ __all__ = [
     "write_sensitivity_csv",
 ]
 
-#: Confidence level of the indices' bootstrap intervals.
-CONFIDENCE = 0.95
-#: Bootstrap resamples of the analysis.
-RESAMPLES = 1000
 #: Failed cases named in a refusal.
 NAMED = 20
 _WHY = {
@@ -90,14 +86,16 @@ def numeric_metrics() -> list[str]:
 
 
 def check_design(spec: SweepSpec) -> int:
-    """Check a ``saltelli`` sweep; returns its number of cases.
+    """Check a ``saltelli`` or ``morris`` sweep; returns its number of cases.
 
     Raises:
         SweepFileError: Naming the key: another axis kind than ``uniform``,
-            no varying component, several gain sets, ``gains_only``, or an
-            unknown ``metric``.
+            no varying component, several gain sets, ``gains_only``, an
+            unknown ``metric``; for Morris, fewer than 2 trajectories
+            (``samples``) or an odd ``levels``.
     """
-    valid = "uniform = [low, high] in a saltelli design (independent uniform inputs)"
+    design = spec.design
+    valid = f"uniform = [low, high] in a {design} design (independent uniform inputs)"
     for i, axis in enumerate(spec.axes):
         if axis.kind != "uniform":
             data = list(axis.data)
@@ -118,13 +116,13 @@ def check_design(spec: SweepSpec) -> int:
         raise SweepFileError(
             "gains",
             list(spec.gains),
-            "one gain set in a saltelli design (the indices are of one output)",
+            f"one gain set in a {design} design (the indices are of one output)",
         )
     if spec.gains_only:
         raise SweepFileError(
             "gains_only",
             True,
-            "false in a saltelli design (it analyses a simulated metric)",
+            f"false in a {design} design (it analyses a simulated metric)",
         )
     names = numeric_metrics()
     if spec.metric not in names:
@@ -134,25 +132,36 @@ def check_design(spec: SweepSpec) -> int:
             f"a numeric metric column, one of {names}",
             "unknown metric",
         )
-    return spec.samples * (inputs + 2)
+    if design == "saltelli":
+        return spec.samples * (inputs + 2)
+    if spec.samples < MIN_TRAJECTORIES:
+        raise SweepFileError(
+            "samples",
+            spec.samples,
+            f"at least {MIN_TRAJECTORIES} trajectories in a morris design",
+            "sigma and the confidence interval need two effects per input",
+        )
+    if spec.levels % 2:
+        raise SweepFileError(
+            "levels",
+            spec.levels,
+            "an even number of grid levels in a morris design",
+            "odd: the trajectories would not sample the levels evenly",
+        )
+    return spec.samples * (inputs + 1)
 
 
-def saltelli_sample(
-    bounds: Sequence[Sequence[float]], samples: int, seed: int
-) -> np.ndarray:
-    """Saltelli's sample over ``bounds``: ``samples * (D + 2)`` rows of D inputs."""
-    from SALib.sample import sobol  # type: ignore[import-untyped]
-
-    problem = {"num_vars": len(bounds), "bounds": [list(b) for b in bounds]}
-    return np.asarray(
-        sobol.sample(problem, samples, calc_second_order=False, seed=seed)
-    )
+def design_sample(spec: SweepSpec) -> np.ndarray:
+    """The design's sample: one row per case, one column per varying component."""
+    if spec.design == "morris":
+        return morris_sample(_bounds(spec), spec.samples, spec.levels, spec.seed)
+    return saltelli_sample(_bounds(spec), spec.samples, spec.seed)
 
 
 def design_settings(spec: SweepSpec) -> Iterator[dict[str, Any]]:
-    """Each case's axis values, in the order of Saltelli's sample."""
+    """Each case's axis values, in the order of the design's sample."""
     components = _components(spec.axes)
-    sample = saltelli_sample(_bounds(spec), spec.samples, spec.seed)
+    sample = design_sample(spec)
     for row in sample:
         values = {
             a.key: list(a.data[0]) if isinstance(a.data[0], list) else a.data[0]
@@ -167,54 +176,20 @@ def design_settings(spec: SweepSpec) -> Iterator[dict[str, Any]]:
         yield values
 
 
-def sobol_indices(
-    names: Sequence[str],
-    bounds: Sequence[Sequence[float]],
-    outputs: np.ndarray,
-    seed: int,
-) -> list[dict[str, Any]]:
-    """First-order and total Sobol' indices with their confidence half-widths.
-
-    Args:
-        names: The inputs.
-        bounds: Their ranges (as sampled by :func:`saltelli_sample`).
-        outputs: The metric of each sample row, in the sample's order.
-        seed: Seed of the bootstrap.
-
-    Returns:
-        One entry per input: ``input``, ``S1``, ``S1_conf``, ``ST``,
-        ``ST_conf`` (half-widths at :data:`CONFIDENCE`).
-    """
-    from SALib.analyze import sobol  # type: ignore[import-untyped]
-
-    problem = {"num_vars": len(names), "names": list(names), "bounds": bounds}
-    found = sobol.analyze(
-        problem,
-        np.asarray(outputs, dtype=float),
-        calc_second_order=False,
-        num_resamples=RESAMPLES,
-        conf_level=CONFIDENCE,
-        seed=seed,
-    )
-    keys = ("S1", "S1_conf", "ST", "ST_conf")
-    return [
-        {"input": name, **{k: float(found[k][j]) for k in keys}}
-        for j, name in enumerate(names)
-    ]
-
-
 def _outputs(
     spec: SweepSpec, cases: list[Case] | None, table: pa.Table
 ) -> tuple[list[float], list[int]]:
-    """The metric per sample row, and the rows without one (failed, missing)."""
-    rows = table.to_pylist()
-    if cases is not None:
-        by_id = {r["case_id"]: r for r in rows}
-        ordered = [by_id.get(c.id, {}) for c in cases]
-    else:  # the stored case numbers are the sample's rows
-        by_case = {r["case"]: r for r in rows}
-        size = spec.samples * (len(_components(spec.axes)) + 2)
-        ordered = [by_case.get(i, {}) for i in range(size)]
+    """The metric per sample row, and the rows without one (failed, missing).
+
+    A row is found by its case id: a point two trajectories share (Morris'
+    grid) is one case, stored once, and gives both rows their metric.
+    """
+    if cases is None:
+        from .cases import expand_cases
+
+        cases = expand_cases(spec)
+    by_id = {r["case_id"]: r for r in table.to_pylist()}
+    ordered = [by_id.get(c.id, {}) for c in cases]
     outputs, failed = [], []
     for i, row in enumerate(ordered):
         value = row.get(spec.metric)
@@ -227,18 +202,19 @@ def _outputs(
 def sweep_sensitivity(
     spec: SweepSpec, table: pa.Table, cases: list[Case] | None = None
 ) -> dict[str, Any] | None:
-    """The indices of a ``saltelli`` sweep (None for other sweeps).
+    """The indices of a ``saltelli`` or ``morris`` sweep (None for others).
 
     Args:
         spec: The sweep.
         table: Its stored rows.
-        cases: Its cases, in the sample's order; None: the rows' ``case``
-            numbers are the sample's rows.
+        cases: Its cases, in the sample's order (None: expanded here).
 
     Returns:
-        ``metric``, ``base_samples``, ``cases``, ``confidence_level`` and
-        ``indices`` (:func:`sobol_indices`); or, if some case failed or
-        lacks the metric, ``error`` naming them and ``failed_cases``.
+        ``design``, ``metric``, ``base_samples`` (Morris: trajectories, and
+        ``levels``), ``cases``, ``confidence_level`` and ``indices``
+        (:func:`sobol_indices` or :func:`~.morris.morris_indices`); or, if
+        some case failed or lacks the metric, ``error`` naming them and
+        ``failed_cases``.
     """
     if spec.design == "random":
         return None
@@ -249,25 +225,42 @@ def sweep_sensitivity(
         "base_samples": spec.samples,
         "cases": len(outputs),
         "confidence_level": CONFIDENCE,
+        **({"levels": spec.levels} if spec.design == "morris" else {}),
     }
     if failed:
         shown = ", ".join(map(str, failed[:NAMED])) + (", ..." * (len(failed) > NAMED))
         reason = (
             f"not analysed: {len(failed)} of {len(outputs)} cases failed or have "
-            f"no {spec.metric} (cases {shown}); Sobol' indices need every sample "
+            f"no {spec.metric} (cases {shown}); the indices need every sample "
             "of the design: narrow the ranges that make them fail and run again"
         )
         return {**head, "error": reason, "failed_cases": failed}
     names = [name for name, _, _ in _components(spec.axes)]
-    indices = sobol_indices(names, _bounds(spec), np.array(outputs), spec.seed)
+    if spec.design == "morris":
+        indices = morris_indices(
+            names,
+            _bounds(spec),
+            design_sample(spec),
+            np.array(outputs),
+            spec.levels,
+            spec.seed,
+            RESAMPLES,
+            CONFIDENCE,
+        )
+    else:
+        indices = sobol_indices(names, _bounds(spec), np.array(outputs), spec.seed)
     return {**head, "indices": indices}
 
 
 def write_sensitivity_csv(result: dict[str, Any], path: str | Path) -> Path:
-    """The indices as CSV: ``input,S1,S1_conf,ST,ST_conf`` (one row per input)."""
+    """The indices as CSV, one row per input.
+
+    Columns ``input,S1,S1_conf,ST,ST_conf`` (Saltelli) or
+    ``input,mu_star,mu_star_conf,mu,sigma`` (Morris).
+    """
     path = Path(path)
     with open(path, "w", newline="", encoding="utf-8") as handle:
-        writer = csv.DictWriter(handle, ["input", "S1", "S1_conf", "ST", "ST_conf"])
+        writer = csv.DictWriter(handle, list(result["indices"][0]))
         writer.writeheader()
         writer.writerows(result["indices"])
     return path

@@ -54,7 +54,9 @@ __all__ = [
 ]
 
 #: How the random axes are sampled: each by its kind, or a sensitivity design.
-DESIGNS = ("random", "saltelli")
+DESIGNS = ("random", "saltelli", "morris")
+#: Grid levels of a Morris design (``levels``).
+LEVELS = Integer(Bound(2, 100))
 
 
 @dataclass(frozen=True)
@@ -71,10 +73,12 @@ class SweepSpec:
         gains_only: Design the gains without simulating.
         batch: Cases per engine task, or None to choose.
         path: The sweep file.
-        design: ``"random"`` (each random axis drawn by its kind) or
-            ``"saltelli"`` (Saltelli's sample for Sobol' indices, see
-            :mod:`~mobile_pointer.sweeps.sensitivity`).
-        metric: The metric column whose Sobol' indices a design estimates.
+        design: ``"random"`` (each random axis drawn by its kind),
+            ``"saltelli"`` (Saltelli's sample for Sobol' indices) or
+            ``"morris"`` (Morris' trajectories for elementary effects), see
+            :mod:`~mobile_pointer.sweeps.sensitivity`.
+        metric: The metric column whose indices a design estimates.
+        levels: Grid levels of a Morris design (even).
     """
 
     base: dict[str, Any]
@@ -88,6 +92,7 @@ class SweepSpec:
     path: str | None = None
     design: str = "random"
     metric: str = "worst_error_ratio"
+    levels: int = 4
 
     @property
     def identity(self) -> str:
@@ -95,7 +100,11 @@ class SweepSpec:
 
         A sweep folder's rows belong to one identity.
         """
-        extra = {} if self.design == "random" else {"design": self.design}
+        extra: dict[str, Any] = {}
+        if self.design != "random":
+            extra["design"] = self.design
+        if self.design == "morris":
+            extra["levels"] = self.levels
         text = json.dumps(
             {
                 **extra,
@@ -152,13 +161,16 @@ class SweepFile:
     )
     axis: Any = key((), Structured("an array of tables [[axis]]"), "the axes")
     design: str = key(
-        "random", Choice(DESIGNS), "'saltelli': Sobol' indices of `metric`"
+        "random",
+        Choice(DESIGNS),
+        "'saltelli': Sobol' indices of `metric`; 'morris': its elementary effects",
     )
     metric: str = key(
         "worst_error_ratio",
         Text("a numeric metric column", 100, empty=False),
         "the output a sensitivity design analyses",
     )
+    levels: int = key(4, LEVELS, "grid levels of a morris design (even)")
 
 
 def _base(data: dict[str, Any], folder: Path) -> tuple[dict[str, Any], str | None]:
@@ -214,8 +226,9 @@ def parse_sweep(
         path,
         top.design,
         top.metric,
+        top.levels,
     )
-    if spec.design != "random" or any(a.kind == "sobol" for a in axes):
+    if spec.design == "saltelli" or any(a.kind == "sobol" for a in axes):
         _, reason = SOBOL_SAMPLES.convert(samples)
         if reason:
             raise SweepFileError("samples", samples, SOBOL_SAMPLES.describe(), reason)

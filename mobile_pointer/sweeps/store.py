@@ -159,9 +159,13 @@ class ResultStore:
             ids.update(pq.read_table(part, columns=["case_id"]).column(0).to_pylist())
         return ids
 
-    def write(self, rows: list[dict[str, Any]]) -> Path:
-        """Append one chunk; returns its path."""
-        table = pa.Table.from_pylist(rows, schema=self.schema)
+    def write(self, rows: list[dict[str, Any]] | pa.RecordBatch) -> Path:
+        """Append one chunk (rows, or a record batch of the schema); its path."""
+        if isinstance(rows, pa.RecordBatch):
+            table = pa.Table.from_batches([rows]).select(self.schema.names)
+            table = table.cast(self.schema)
+        else:
+            table = pa.Table.from_pylist(rows, schema=self.schema)
         name = f"part-{time.time_ns()}-{os.getpid()}-{secrets.token_hex(4)}.parquet"
         path = self.folder / name
         temporary = self.folder / f".part-{os.getpid()}-{name}.tmp"

@@ -2,7 +2,8 @@
 
 With random axes it also holds the failure probability and its Wilson
 interval (:mod:`~mobile_pointer.sweeps.reliability`); with a sensitivity
-design, the Sobol' indices (:mod:`~mobile_pointer.sweeps.sensitivity`).
+design, the Sobol' indices or Morris' effects
+(:mod:`~mobile_pointer.sweeps.sensitivity`).
 """
 
 from __future__ import annotations
@@ -121,12 +122,23 @@ def sweep_text(document: dict[str, Any]) -> str:
 
 
 def sensitivity_lines(result: dict[str, Any] | None) -> list[str]:
-    """The Sobol' indices for a person (or why they were not estimated)."""
+    """The Sobol' indices or Morris effects for a person (or why not estimated)."""
     if not result:
         return []
     if "error" in result:
         return [f"sensitivity of {result['metric']}: {result['error']}"]
     level = f"{result['confidence_level']:.0%}"
+    if result.get("design") == "morris":
+        lines = [
+            f"Morris elementary effects of {result['metric']} over each input's "
+            f"range ({result['base_samples']} trajectories, {result['levels']} "
+            f"levels; +- {level} half-width of mu*):"
+        ]
+        return lines + [
+            f"  {e['input']}: mu* = {e['mu_star']:.3g} +- {e['mu_star_conf']:.2g}, "
+            f"mu = {e['mu']:.3g}, sigma = {e['sigma']:.3g}"
+            for e in result["indices"]
+        ]
     lines = [f"Sobol' indices of {result['metric']} (+- {level} half-widths):"]
     lines += [
         f"  {e['input']}: S1 = {e['S1']:.3f} +- {e['S1_conf']:.3f}, "

@@ -6,8 +6,8 @@
 * Random axes: histogram and CDF of the largest error after t_f with the
   worst cases (:mod:`.sweep_distribution`), and the failure probability
   against the number of cases (:mod:`.sweep_convergence`).
-* A ``saltelli`` design: the Sobol' indices as bars and CSV
-  (:mod:`.sweep_sensitivity`).
+* A ``saltelli`` or ``morris`` design: the Sobol' indices or Morris'
+  effects as bars and CSV (:mod:`.sweep_sensitivity`).
 
 Swept axes are labelled with the key's name and unit
 (:mod:`~mobile_pointer.views.sweep_labels`). Failed cases have no metrics;
@@ -184,8 +184,8 @@ def save_sweep_figures(
 ) -> list[Path]:
     """Write the sweep's figures into ``folder``; returns their paths.
 
-    A ``saltelli`` sweep also writes ``sweep_sensitivity.csv`` (its indices),
-    listed with the figures; not if the analysis was refused.
+    A ``saltelli`` or ``morris`` sweep also writes ``sweep_sensitivity.csv``
+    (its indices), listed with the figures; not if the analysis was refused.
     """
     folder = Path(folder)
     if table.num_rows == 0:

@@ -1,4 +1,7 @@
-"""Sweeps on real Dask clusters: loopback only, nothing left, kills and Ctrl-C."""
+"""Sweeps on LocalClusters: loopback only, nothing left, kills and Ctrl-C.
+
+A hand-started cluster of separate processes: ``test_cluster_processes.py``.
+"""
 
 from __future__ import annotations
 
@@ -6,14 +9,13 @@ import json
 import os
 import signal
 import subprocess
-import sys
 import time
 from pathlib import Path
 
 import psutil
 import pytest
 
-from tests.support.sweeps import environment, rows, run, start, write
+from tests.support.sweeps import rows, run, start, write
 
 SMALL = """
 batch = 1
@@ -23,11 +25,13 @@ duration = 1.0
 key = "arm.initial_position"
 values = [[0.0, 0.0], [1.0, 0.2], [-1.0, 0.4], [2.0, -0.3], [0.5, 0.1], [-2.5, 0.0]]
 """
-# 40 paper-length cases, 2 per task: a few seconds on 2 workers
+# 40 paper-length cases on RK45, 2 per task: a few seconds on 2 workers
 LONG = """
 batch = 2
 samples = 40
 seed = 3
+[base.simulation]
+method = "RK45"
 [[axis]]
 key = "arm.initial_position"
 uniform = [[-3.0, -0.4], [3.0, 1.0]]
@@ -153,77 +157,3 @@ def test_a_killed_worker_loses_no_case_and_duplicates_none(tmp_path: Path) -> No
     assert sorted(stored, key=lambda r: r["case_id"]) == _uninterrupted(
         tmp_path, config
     )
-
-
-def test_a_running_cluster_by_its_address(tmp_path: Path) -> None:
-    env = environment()
-    scheduler_file = tmp_path / "scheduler.json"
-    dask = [sys.executable, "-m", "distributed.cli.dask_scheduler"]
-    processes = [
-        subprocess.Popen(
-            [
-                *dask,
-                "--host",
-                "127.0.0.1",
-                "--port",
-                "0",
-                "--no-dashboard",
-                "--scheduler-file",
-                str(scheduler_file),
-            ],
-            env=env,
-            stdout=subprocess.DEVNULL,
-            stderr=subprocess.DEVNULL,
-        )
-    ]
-    try:
-        deadline = time.monotonic() + 60
-        while not scheduler_file.exists() or not scheduler_file.read_text():
-            assert time.monotonic() < deadline
-            time.sleep(0.1)
-        time.sleep(0.2)
-        address = json.loads(scheduler_file.read_text())["address"]
-        assert address.startswith("tcp://127.0.0.1:")
-        for _ in range(2):
-            processes.append(
-                subprocess.Popen(
-                    [
-                        sys.executable,
-                        "-m",
-                        "distributed.cli.dask_worker",
-                        address,
-                        "--host",
-                        "127.0.0.1",
-                        "--nthreads",
-                        "1",
-                        "--no-dashboard",
-                        "--no-nanny",
-                    ],
-                    env=env,
-                    stdout=subprocess.DEVNULL,
-                    stderr=subprocess.DEVNULL,
-                )
-            )
-        config = write(tmp_path / "s.toml", SMALL)
-        done = run(
-            "--config",
-            str(config),
-            "--out",
-            "out",
-            "--scheduler",
-            address,
-            "--json",
-            cwd=tmp_path,
-        )
-        assert done.returncode == 0, done.stderr
-        summary = json.loads(done.stdout)
-        assert summary["scheduler"] == address and summary["workers"] >= 1
-        assert summary["stored"] == 6 and summary["failed"] == 0
-    finally:
-        for p in reversed(processes):  # the workers, then the scheduler
-            p.send_signal(signal.SIGINT)
-            try:
-                p.wait(timeout=20)
-            except subprocess.TimeoutExpired:
-                p.kill()
-                p.wait(timeout=10)
