@@ -2,7 +2,8 @@
 
     PYTHONPATH=. python benchmarks/sweeps.py [CASES] [METHOD] [--write]
 
-Paper-length (10 s) cases with the optimal gains, initial arm states drawn at
+With ``SWEEP_ROBOT=tiago`` in the environment, TIAGo's (issue 23). Paper-length
+(10 s) cases with the optimal gains, initial arm states drawn at
 random, integrated with ``simulation.method`` = METHOD (RK45-fast by
 default). Measured in one run, in this order, each on warm caches:
 
@@ -44,10 +45,21 @@ samples = {cases}
 seed = 7
 [base.simulation]
 method = "{method}"
+{robot}
 [[axis]]
 key = "arm.initial_position"
-uniform = [[-3.0, -0.4], [3.0, 1.0]]
+uniform = {initial}
 """
+#: The robot (``SWEEP_ROBOT=tiago``): its base scenario lines and the initial
+#: angles drawn, inside its URDF range [rad].
+ROBOTS = {
+    "paper": ("", "[[-3.0, -0.4], [3.0, 1.0]]"),
+    "tiago": (
+        '[base.robot]\nconfig = "tiago"\n[base.target]\nposition = [6.0, 3.0, 1.5]',
+        "[[-1.2, -0.9], [1.2, 0.7]]",
+    ),
+}
+ROBOT = os.environ.get("SWEEP_ROBOT", "paper")
 HERE = Path(__file__).resolve()
 
 
@@ -56,7 +68,9 @@ def _spec(cases: int, method: str):
 
     with tempfile.TemporaryDirectory() as folder:
         path = Path(folder) / "sweep.toml"
-        path.write_text(SWEEP.format(cases=cases, method=method), encoding="utf-8")
+        robot, initial = ROBOTS[ROBOT]
+        text = SWEEP.format(cases=cases, method=method, robot=robot, initial=initial)
+        path.write_text(text, encoding="utf-8")
         return load_sweep(path)
 
 
@@ -248,9 +262,10 @@ if __name__ == "__main__":  # worker processes import this file again
     found = main(count, chosen)
     found["load_average"] = {"before": before, "after": os.getloadavg()}
     found["measured"] = time.strftime("%Y-%m-%d %H:%M")
+    found["robot"] = ROBOT
     print(json.dumps(found, indent=2))
     if "--write" in sys.argv:
         path = HERE.with_name("sweeps.json")
         previous = json.loads(path.read_text()) if path.exists() else {}
-        previous[chosen] = found
+        previous[chosen if ROBOT == "paper" else f"{chosen} {ROBOT}"] = found
         path.write_text(json.dumps(previous, indent=2) + "\n", encoding="utf-8")

@@ -16,7 +16,7 @@ import pytest
 from mobile_pointer.cli_parser import build_parser
 
 ROOT = Path(__file__).resolve().parents[1]
-PLACEHOLDERS = {"DIR", "OUT", "FILE", "PATH"}
+PLACEHOLDERS = {"DIR", "OUT", "FILE", "PATH", "FOLDER"}
 
 
 def _documented() -> dict[str, str]:
@@ -28,10 +28,11 @@ def _documented() -> dict[str, str]:
     for path in texts:
         text = path.read_text()
         for folder in re.findall(r"--out[ =]([\w./-]+)", text):
-            if folder.strip("]`") not in PLACEHOLDERS:
+            # an absolute folder (a cluster's shared one) is not in the clone
+            if folder.strip("]`") not in PLACEHOLDERS and not folder.startswith("/"):
                 found.setdefault(folder.rstrip("/`"), path.name)
         # a script's own default: ``Path(... else "results-x")``
-        for folder in re.findall(r'else (?:Path\()?"([\w./-]+)"', text):
+        for folder in re.findall(r'else (?:Path\()?"(results[\w./-]*)"', text):
             found.setdefault(folder, path.name)
     parser = build_parser(
         {name: print for name in ("simulate", "view", "gains", "check", "sweep")}

@@ -105,10 +105,10 @@ def sweep_text(document: dict[str, Any]) -> str:
     chance = document.get("failure_probability")
     if chance:
         lines.append(
-            f"failure probability {chance['estimate']:.3g} "
+            f"failure probability {chance['estimate']:.5g} "
             f"({chance['failures']} of {chance['cases']}; "
             f"{chance['confidence_level']:.0%} Wilson interval "
-            f"[{chance['ci_low']:.3g}, {chance['ci_high']:.3g}])"
+            f"[{chance['ci_low']:.5g}, {chance['ci_high']:.5g}])"
         )
     lines += sensitivity_lines(document.get("sensitivity"))
     for entry in document["worst"]:

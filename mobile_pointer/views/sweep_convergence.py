@@ -36,11 +36,11 @@ def convergence_figure(table: pa.Table) -> Figure:
         color="k",
         ls=":",
         lw=1,
-        label=f"final: {final:.3g} [{low:.3g}, {high:.3g}], n = {n[-1]}",
+        label=f"final: {final:.5g} [{low:.5g}, {high:.5g}], n = {n[-1]}",
     )
     ax.set_xscale("log")
     ax.set_xlim(1, max(2, int(n[-1])))
-    ax.set_ylim(0.0, 1.0 if np.max(curve["high"]) > 0.5 else None)
+    ax.set_ylim(0.0, 1.02 if np.max(curve["high"]) > 0.5 else None)
     ax.set_xlabel("cases n (in the sweep's order)")
     ax.set_ylabel("failure probability")
     ax.set_title(f"failure probability against cases\nfailure: {FAILURE}", fontsize=10)
