@@ -12,6 +12,18 @@ import pyarrow.parquet as pq
 ROOT = Path(__file__).resolve().parents[2]
 #: Columns that differ between two runs of the same case.
 VOLATILE = ("wall_time_s", "worker", "case")
+#: 40 paper-length cases on RK45 (about 0.2 s each), 2 per task: a few
+#: seconds on 2 workers, long enough to kill something in the middle.
+LONG = """
+batch = 2
+samples = 40
+seed = 3
+[base.simulation]
+method = "RK45"
+[[axis]]
+key = "arm.initial_position"
+uniform = [[-3.0, -0.4], [3.0, 1.0]]
+"""
 
 
 def write(path: Path, text: str) -> Path:

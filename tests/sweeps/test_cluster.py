@@ -15,7 +15,7 @@ from pathlib import Path
 import psutil
 import pytest
 
-from tests.support.sweeps import rows, run, start, write
+from tests.support.sweeps import LONG, rows, run, start, write
 
 SMALL = """
 batch = 1
@@ -24,17 +24,6 @@ duration = 1.0
 [[axis]]
 key = "arm.initial_position"
 values = [[0.0, 0.0], [1.0, 0.2], [-1.0, 0.4], [2.0, -0.3], [0.5, 0.1], [-2.5, 0.0]]
-"""
-# 40 paper-length cases on RK45, 2 per task: a few seconds on 2 workers
-LONG = """
-batch = 2
-samples = 40
-seed = 3
-[base.simulation]
-method = "RK45"
-[[axis]]
-key = "arm.initial_position"
-uniform = [[-3.0, -0.4], [3.0, 1.0]]
 """
 
 

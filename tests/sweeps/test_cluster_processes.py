@@ -25,20 +25,8 @@ import pytest
 from mobile_pointer.sweeps import expand_cases, load_sweep
 from mobile_pointer.sweeps.engine import _task, row_schema
 from mobile_pointer.sweeps.metrics import run_batch
-from tests.support.sweeps import VOLATILE, environment, rows, run, start, write
+from tests.support.sweeps import LONG, VOLATILE, environment, rows, run, start, write
 
-# 40 paper-length cases on RK45 (about 0.2 s each), 2 per task: seconds on
-# 2 workers, long enough to kill something in the middle.
-LONG = """
-batch = 2
-samples = 40
-seed = 3
-[base.simulation]
-method = "RK45"
-[[axis]]
-key = "arm.initial_position"
-uniform = [[-3.0, -0.4], [3.0, 1.0]]
-"""
 SMALL = """
 [base.simulation]
 duration = 1.0

@@ -196,35 +196,26 @@ def integrate(t0, t1, y0, rtol, atol, ref, chunk, ticks, stops, events):
                         scratch[SLOT.side_pan + joint] = 0.0
                         if not record_event(ref, events, t, joint, _RELEASE, 0.0):
                             return
-                    resting = 0
+                    holds = False
                     for joint in range(2):
                         if side[joint] != 0.0 or joint == released:
                             continue
                         for s in (1.0, -1.0):
                             limit = stop_position(stops, joint, s)
-                            if y[joint] == limit and y[2 + joint] == 0.0:
-                                resting += 1
-                    holds = False
-                    if resting > 0:
-                        for joint in range(2):
-                            if side[joint] != 0.0 or joint == released:
+                            if not (y[joint] == limit and y[2 + joint] == 0.0):
                                 continue
-                            for s in (1.0, -1.0):
-                                limit = stop_position(stops, joint, s)
-                                if not (y[joint] == limit and y[2 + joint] == 0.0):
-                                    continue
-                                if not begin(t, y, ref, held):
+                            if not begin(t, y, ref, held):
+                                return
+                            yield code
+                            derivative(y, ref, held, f1)
+                            if s * f1[2 + joint] > 0.0:
+                                side[joint] = s
+                                scratch[SLOT.side_pan + joint] = s
+                                holds = True
+                                if not record_event(
+                                    ref, events, t, joint, _CONTACT, 0.0
+                                ):
                                     return
-                                yield code
-                                derivative(y, ref, held, f1)
-                                if s * f1[2 + joint] > 0.0:
-                                    side[joint] = s
-                                    scratch[SLOT.side_pan + joint] = s
-                                    holds = True
-                                    if not record_event(
-                                        ref, events, t, joint, _CONTACT, 0.0
-                                    ):
-                                        return
                     if not holds:
                         break
                 released = -1

@@ -104,7 +104,7 @@ class FastPath:
                 sc.simulation.atol,
                 ticks,
                 tick,
-                _stops(parts),
+                table.limits if sc.arm.joint_stops else None,
             )
         except PointingSingularityError as exc:  # raised at a tick
             assert tick is not None
@@ -135,16 +135,6 @@ class FastPath:
             solution.at_stop(times),
             solution.record(sc.simulation.duration),
         )._replace(perception=None if tick is None else tick.log())
-
-
-def _stops(parts: LoopParts) -> np.ndarray | None:
-    """The plant's stops at the URDF's range, or None (``arm.joint_stops``)."""
-    if not parts.scenario.arm.joint_stops:
-        return None
-    lim = parts.limits
-    return np.array(
-        [lim.pan_lower, lim.pan_upper, lim.tilt_lower, lim.tilt_upper], dtype=float
-    )
 
 
 class _Ticks:
