@@ -8,6 +8,7 @@ JSON document; messages go to stderr.
 from __future__ import annotations
 
 import argparse
+import itertools
 import json
 import logging
 import os
@@ -168,7 +169,7 @@ def _cmd_gains(args: argparse.Namespace) -> int:
 
 
 def _cmd_sweep(args: argparse.Namespace) -> int:
-    from .sweeps import expand_cases, load_sweep
+    from .sweeps import iter_cases, load_sweep
     from .sweeps.cluster import check_scheduler, check_workers
 
     spec = load_sweep(args.config)  # all checked before any cluster starts
@@ -177,21 +178,20 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     else:
         check_workers(args.workers)
 
-    def expanded(count: int) -> None:
-        print(f"expanding the sweep: {count} cases ...", file=sys.stderr, flush=True)
-
-    cases = expand_cases(spec, expanded)
+    cases = iter_cases(spec)  # each made as it is dispatched
+    first = next(cases, None)
     from .sweeps import EngineOptions, run_sweep
     from .sweeps.engine import open_store
     from .sweeps.summary import sweep_summary, sweep_text
     from .views.sweep_plots import save_sweep_figures
 
     options = EngineOptions(args.scheduler, args.workers)
-    store = open_store(spec, cases, args.out)  # the folder's, checked and held
+    store = open_store(spec, first, args.out)  # the folder's, checked and held
     try:
-        outcome = run_sweep(spec, cases, store, options)
-        table = store.read({c.id for c in cases})
-        document = sweep_summary(spec, cases, outcome, table)
+        every = cases if first is None else itertools.chain([first], cases)
+        outcome = run_sweep(spec, every, store, options)
+        table = store.read(set(outcome.cases.index))
+        document = sweep_summary(spec, outcome, table)
         figures = save_sweep_figures(spec, table, store.root)
         store.add_files(figures)
     finally:

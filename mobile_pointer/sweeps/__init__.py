@@ -14,7 +14,7 @@ stopped resumes where it stopped.
 from importlib import import_module
 from typing import TYPE_CHECKING, Any
 
-from .cases import Case, case_id, expand_cases
+from .cases import Case, CaseLedger, case_id, expand_cases, iter_cases
 from .spec import Axis, SweepFileError, SweepSpec, load_sweep
 
 _HOMES = {
@@ -36,6 +36,7 @@ __all__ = [
     "METRIC_COLUMNS",
     "Axis",
     "Case",
+    "CaseLedger",
     "EngineOptions",
     "ResultStore",
     "SweepFileError",
@@ -43,6 +44,7 @@ __all__ = [
     "case_id",
     "case_row",
     "expand_cases",
+    "iter_cases",
     "load_sweep",
     "run_sweep",
 ]

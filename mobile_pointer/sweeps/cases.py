@@ -4,6 +4,11 @@ A case is named by the SHA-256 of the canonical JSON of its *resolved*
 scenario (every default filled, numbers as the scenario stores them) and its
 gain set, so ``rate = 100`` and ``rate = 100.0`` are one case, and a restarted
 sweep recognises the cases it has already stored.
+
+Cases are made lazily (:func:`iter_cases`), one at a time as the engine
+dispatches them: a resolved case is about 7 kB, so a sweep keeps of each
+case only what its summary needs, its id and place (:class:`CaseLedger`,
+about 0.2 kB a case).
 """
 
 from __future__ import annotations
@@ -11,8 +16,8 @@ from __future__ import annotations
 import hashlib
 import itertools
 import json
-from collections.abc import Callable, Iterator
-from dataclasses import dataclass
+from collections.abc import Callable, Iterable, Iterator
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -22,7 +27,17 @@ from ..scenario import get_dotted, resolve_scenario, set_many
 from .sampling import draw, qmc_design
 from .spec import Axis, SweepSpec
 
-__all__ = ["PROGRESS_CASES", "Case", "case_id", "expand_cases", "flat_inputs"]
+__all__ = [
+    "PROGRESS_CASES",
+    "Case",
+    "CaseLedger",
+    "case_id",
+    "case_scenario",
+    "case_settings",
+    "expand_cases",
+    "flat_inputs",
+    "iter_cases",
+]
 
 #: How often :func:`expand_cases` reports its progress [cases].
 PROGRESS_CASES = 5000
@@ -72,10 +87,50 @@ class Case:
     error: str = ""
 
 
-def _settings(spec: SweepSpec) -> Iterator[dict[str, Any]]:
+@dataclass
+class CaseLedger:
+    """What a sweep keeps of its cases once they are made: ids and places.
+
+    Attributes:
+        ids: Each case's id, in the sweep's order (a repeated id is a
+            duplicate case: the same resolved scenario and gain set).
+        index: Each distinct id's first place in the sweep.
+        inputs: The input columns (:func:`flat_inputs`) of the first case.
+    """
+
+    ids: list[str] = field(default_factory=list)
+    index: dict[str, int] = field(default_factory=dict)
+    inputs: list[str] = field(default_factory=list)
+
+    def record(self, case: Case) -> bool:
+        """Note a case; whether it is the first of its id."""
+        if not self.ids:
+            self.inputs = list(case.inputs)
+        self.ids.append(case.id)
+        if case.id in self.index:
+            return False
+        self.index[case.id] = case.index
+        return True
+
+    @classmethod
+    def of(cls, cases: Iterable[Case]) -> CaseLedger:
+        """The ledger of cases already made (a list of them)."""
+        ledger = cls()
+        for case in cases:
+            ledger.record(case)
+        return ledger
+
+    @property
+    def duplicates(self) -> int:
+        """Cases whose id an earlier case has."""
+        return len(self.ids) - len(self.index)
+
+
+def case_settings(spec: SweepSpec) -> Iterator[dict[str, Any]]:
     """Each case's axis values: grid points in order, ``samples`` draws each.
 
-    A sensitivity design gives its own sample (no grid axes).
+    A sensitivity design gives its own sample (no grid axes). The values are
+    the same each time (the seed fixes the draws).
     """
     if spec.design != "random":
         from .sensitivity import design_settings
@@ -94,30 +149,54 @@ def _settings(spec: SweepSpec) -> Iterator[dict[str, Any]]:
             yield {**values, **drawn, **design[sample]}
 
 
-def expand_cases(
-    spec: SweepSpec, progress: Callable[[int], None] | None = None
-) -> list[Case]:
-    """Every case of a sweep, in a reproducible order (the seed fixes the draws).
+def case_scenario(
+    spec: SweepSpec, settings: dict[str, Any]
+) -> tuple[dict[str, Any], str]:
+    """The base with the settings put in, resolved; and why not, if it fails.
 
-    Gain sets vary fastest: each gain set runs on the same draws.
+    Returns:
+        The resolved scenario as nested tables and "", or the unresolved
+        mapping and the error (a random draw out of range).
+    """
+    data = set_many(spec.base, settings)
+    try:
+        return resolve_scenario(data, spec.source).as_dict(), ""
+    except InvalidInputError as exc:
+        return data, f"{type(exc).__name__}: {exc}"
+
+
+def iter_cases(
+    spec: SweepSpec, progress: Callable[[int], None] | None = None
+) -> Iterator[Case]:
+    """Each case of a sweep, made when asked for, in a reproducible order.
+
+    Gain sets vary fastest: each gain set runs on the same draws. A case
+    whose values do not resolve carries the reason in ``error``.
 
     Args:
         spec: The sweep.
-        progress: Called with the number of cases expanded so far, every
+        progress: Called with the number of cases made so far, every
             ``PROGRESS_CASES`` cases.
     """
-    cases: list[Case] = []
-    for settings in _settings(spec):
-        if progress is not None and cases and len(cases) % PROGRESS_CASES == 0:
-            progress(len(cases))
-        data = set_many(spec.base, settings)
-        error = ""
-        try:
-            data = resolve_scenario(data, spec.source).as_dict()
-        except InvalidInputError as exc:
-            error = f"{type(exc).__name__}: {exc}"
+    made = 0
+    for settings in case_settings(spec):
+        data, error = case_scenario(spec, settings)
         inputs = flat_inputs(spec.axes, data)
         for gains in spec.gains:
-            ident = case_id(data, gains, spec.gains_only)
-            cases.append(Case(len(cases), ident, gains, data, inputs, error))
-    return cases
+            if progress is not None and made and made % PROGRESS_CASES == 0:
+                progress(made)
+            yield Case(
+                made, case_id(data, gains, spec.gains_only), gains, data, inputs, error
+            )
+            made += 1
+
+
+def expand_cases(
+    spec: SweepSpec, progress: Callable[[int], None] | None = None
+) -> list[Case]:
+    """Every case of a sweep at once, as :func:`iter_cases` makes them.
+
+    For studies small enough to hold (the tests, a sensitivity analysis);
+    the engine takes the lazy :func:`iter_cases`.
+    """
+    return list(iter_cases(spec, progress))

@@ -15,7 +15,7 @@ from __future__ import annotations
 import itertools
 import math
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from typing import Any
 
 import pyarrow as pa
@@ -31,6 +31,7 @@ __all__ = [
     "MAX_BATCH",
     "MIN_BATCH",
     "RESUBMITS",
+    "batch_size",
     "batch_sizes",
     "dispatch",
     "task_of",
@@ -65,27 +66,26 @@ def task_of(case: Case, spec: SweepSpec) -> dict[str, Any]:
     }
 
 
-def batch_sizes(count: int, workers: int, fixed: int | None = None) -> list[int]:
-    """Cases per batch, in dispatch order: ``fixed`` each, or guided.
+def batch_size(left: int, workers: int, fixed: int | None = None) -> int:
+    """Cases in the next batch: ``fixed``, or guided by the cases left.
 
     Args:
-        count: Cases to run.
+        left: Cases left to dispatch (an estimate is enough: at least 1 counted).
         workers: Workers at the start (at least 1 counted).
         fixed: The sweep file's ``batch`` (None: guided).
     """
+    guided = math.ceil(max(left, 1) / (GUIDED * max(workers, 1)))
+    return fixed or min(MAX_BATCH, max(MIN_BATCH, guided))
+
+
+def batch_sizes(count: int, workers: int, fixed: int | None = None) -> list[int]:
+    """Cases per batch, in dispatch order, for ``count`` cases (:func:`batch_size`)."""
     sizes: list[int] = []
     left = count
     while left > 0:
-        guided = math.ceil(left / (GUIDED * max(workers, 1)))
-        size = min(left, fixed or min(MAX_BATCH, max(MIN_BATCH, guided)))
-        sizes.append(size)
-        left -= size
+        sizes.append(min(left, batch_size(left, workers, fixed)))
+        left -= sizes[-1]
     return sizes
-
-
-def _batches(todo: list[Case], sizes: list[int]) -> list[list[Case]]:
-    ends = itertools.accumulate(sizes)
-    return [todo[end - size : end] for size, end in zip(sizes, ends, strict=True)]
 
 
 def failed_rows(batch: list[Case], reason: str) -> list[dict[str, Any]]:
@@ -137,17 +137,22 @@ def counts(rows: pa.RecordBatch | list[dict[str, Any]]) -> tuple[int, int]:
 def dispatch(
     client: Any,
     spec: SweepSpec,
-    todo: list[Case],
+    todo: Iterator[Case],
+    expected: int,
     store: ResultStore,
     workers: int,
     stored: Callable[[int, int], None],
 ) -> None:
     """Run the cases in batches, ``IN_FLIGHT`` per worker out at once.
 
+    The cases are taken from ``todo`` only as batches go out, so no more
+    than ``IN_FLIGHT x workers`` batches of them are held at once.
+
     Args:
         client: The Dask client.
         spec: The sweep.
-        todo: The cases to run, in order.
+        todo: The cases to run, in order (made as they are taken).
+        expected: About how many they are (at least), for the batch sizes.
         store: Where each batch's rows go, as it finishes.
         workers: Workers at the start.
         stored: Called with the rows of each chunk written and how many
@@ -155,9 +160,8 @@ def dispatch(
     """
     from distributed import as_completed
 
-    sizes = batch_sizes(len(todo), workers, spec.batch)
-    waiting = iter(_batches(todo, sizes))
     batches: dict[str, tuple[list[Case], int]] = {}
+    taken = 0
 
     def submit(batch: list[Case], key: str, tries: int) -> Any:
         tasks = [task_of(c, spec) for c in batch]
@@ -166,9 +170,12 @@ def dispatch(
         return future
 
     def submit_next() -> Any | None:
-        batch = next(waiting, None)
-        if batch is None:
+        nonlocal taken
+        size = batch_size(expected - taken, workers, spec.batch)
+        batch = list(itertools.islice(todo, size))
+        if not batch:
             return None
+        taken += len(batch)
         return submit(batch, f"sweep-{batch[0].id[:16]}-{batch[0].index}", 0)
 
     first = [submit_next() for _ in range(IN_FLIGHT * max(workers, 1))]

@@ -8,20 +8,25 @@ is dispatched the client compiles the compiled loop if its cache is cold
 once (``warmup_s``). Cases then go in batches, one engine task each
 (:mod:`.dispatch`), and each finished batch is one Parquet chunk. A batch
 whose worker died is run again by the scheduler (or resubmitted here), so
-every case is stored once.
+every case is stored once. The cases are made as they are dispatched
+(:func:`~.cases.iter_cases`); the client keeps only their ids
+(:class:`~.cases.CaseLedger`), so its memory does not grow with the
+number of cases but by their ids.
 """
 
 from __future__ import annotations
 
+import itertools
 import sys
 import time
+from collections.abc import Iterable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, TextIO
 
 import pyarrow as pa
 
-from .cases import Case
+from .cases import Case, CaseLedger
 from .cluster import client_for
 from .dispatch import dispatch, task_of, warm_workers
 from .metrics import BASE_COLUMNS, METRIC_COLUMNS
@@ -72,6 +77,8 @@ class SweepOutcome:
         compile_s: Time the client spent compiling the compiled loop on a
             cold cache, before the cluster started [s] (0: none).
         batches: Rows of each chunk written.
+        cases: The ids and places of every case of the sweep (all of them,
+            whether stored before or run now).
     """
 
     store: ResultStore
@@ -85,6 +92,7 @@ class SweepOutcome:
     warmup_s: float = 0.0
     compile_s: float = 0.0
     batches: list[int] = field(default_factory=list)
+    cases: CaseLedger = field(default_factory=CaseLedger)
 
 
 def _arrow_type(value: Any) -> pa.DataType:
@@ -97,26 +105,29 @@ def _arrow_type(value: Any) -> pa.DataType:
     return pa.string()
 
 
-def row_schema(cases: list[Case]) -> pa.Schema:
+def row_schema(first: Case | None) -> pa.Schema:
     """Identity columns, the inputs (typed from the first case), the metrics."""
-    inputs = [
-        (k, _arrow_type(v)) for k, v in (cases[0].inputs if cases else {}).items()
-    ]
+    inputs = [(k, _arrow_type(v)) for k, v in (first.inputs if first else {}).items()]
     return pa.schema([*BASE_COLUMNS, *inputs, *METRIC_COLUMNS])
 
 
-def open_store(spec: SweepSpec, cases: list[Case], out: str | Path) -> ResultStore:
+def open_store(spec: SweepSpec, first: Case | None, out: str | Path) -> ResultStore:
     """The sweep's store in ``out`` (checked, locked), before any cluster starts.
+
+    Args:
+        spec: The sweep.
+        first: Its first case (its inputs type the columns), or None.
+        out: The output folder.
 
     Raises:
         OutputFolderError: If ``out`` cannot hold this sweep's rows.
     """
-    return ResultStore(out, row_schema(cases), spec.identity, spec.description())
+    return ResultStore(out, row_schema(first), spec.identity, spec.description())
 
 
 def run_sweep(
     spec: SweepSpec,
-    cases: list[Case],
+    cases: Iterable[Case],
     out: str | Path | ResultStore,
     options: EngineOptions,
 ) -> SweepOutcome:
@@ -124,38 +135,53 @@ def run_sweep(
 
     Args:
         spec: The checked sweep file.
-        cases: Its cases (:func:`~mobile_pointer.sweeps.cases.expand_cases`).
+        cases: Its cases, in order: made as they are dispatched
+            (:func:`~mobile_pointer.sweeps.cases.iter_cases`), or a list.
         out: The output folder, or its store from :func:`open_store` (kept
             open: the caller closes it).
         options: Where and how to run.
 
     Returns:
-        What was run, and the store.
+        What was run, the ids of every case, and the store.
     """
+    cases = iter(cases)
     if not isinstance(out, ResultStore):
-        store = open_store(spec, cases, out)
+        first = next(cases, None)
+        store = open_store(spec, first, out)
         try:
-            return run_sweep(spec, cases, store, options)
+            rest = cases if first is None else itertools.chain([first], cases)
+            return run_sweep(spec, rest, store, options)
         finally:
             store.close()
     return _run(spec, cases, out, options)
 
 
 def _run(
-    spec: SweepSpec, cases: list[Case], store: ResultStore, options: EngineOptions
+    spec: SweepSpec, cases: Iterator[Case], store: ResultStore, options: EngineOptions
 ) -> SweepOutcome:
     stream = options.stream if options.stream is not None else sys.stderr
     done = store.done_ids()
-    unique = {c.id: c for c in reversed(cases)}  # the first case of each id
-    todo = sorted(
-        (c for i, c in unique.items() if i not in done), key=lambda c: c.index
-    )
-    outcome = SweepOutcome(store, already=len(unique) - len(todo))
-    if not todo:
-        print(f"all {len(unique)} cases already stored in {store.folder}", file=stream)
+    outcome = SweepOutcome(store)
+    ledger = outcome.cases
+
+    def unstored() -> Iterator[Case]:  # the first case of each id, not stored
+        for case in cases:
+            if ledger.record(case) and case.id not in done:
+                yield case
+            elif case.id in done and ledger.index[case.id] == case.index:
+                outcome.already += 1
+
+    todo = unstored()
+    head = next(todo, None)
+    if head is None:
+        print(
+            f"all {len(ledger.index)} cases already stored in {store.folder}",
+            file=stream,
+        )
         return outcome
-    if not spec.gains_only:
-        outcome.compile_s = compile_on_client(todo, spec.source, stream)
+    todo = itertools.chain([head], todo)
+    expected = max(spec.count - len(done), 1)
+    outcome.compile_s = compile_on_client(spec, stream)
     start = time.perf_counter()
     client, cluster = client_for(options.scheduler, options.workers)
     outcome.startup_s = time.perf_counter() - start
@@ -169,17 +195,16 @@ def _run(
             f"dashboard {outcome.dashboard}",
             file=stream,
         )
-        first = next((c for c in todo if not c.error), todo[0])  # one that runs
-        outcome.warmup_s = warm_workers(client, workers, task_of(first, spec))
-        progress = Progress(len(todo), stream, options.interval)
+        outcome.warmup_s = warm_workers(client, workers, task_of(head, spec))
+        progress = Progress(expected, stream, options.interval)
 
         def stored(count: int, failed: int) -> None:
             outcome.batches.append(count)
+            outcome.ran += count
             progress.update(count, failed)
 
-        dispatch(client, spec, todo, store, outcome.workers, stored)
+        dispatch(client, spec, todo, expected, store, outcome.workers, stored)
         progress.close()
-        outcome.ran = len(todo)
     except KeyboardInterrupt:
         print(
             f"\ninterrupted: {len(store.done_ids())} cases are stored in "

@@ -13,7 +13,8 @@ class Progress:
     """Counts finished and failed cases and reports rate and ETA.
 
     Args:
-        total: Cases to run in this session.
+        total: Cases to run in this session (an estimate: the last line
+            says how many ran).
         stream: Where to write (stderr by default).
         interval: Seconds between plain lines (when not a terminal).
         clock: The time source (for tests).
@@ -34,6 +35,7 @@ class Progress:
         self._last = self.start
         self.done = 0
         self.failed = 0
+        self._said = 0
         self.tty = bool(getattr(self.stream, "isatty", lambda: False)())
 
     def _now(self) -> float:
@@ -62,10 +64,14 @@ class Progress:
             self.stream.flush()
         elif now - self._last >= self.interval or self.done >= self.total:
             self._last = now
+            self._said = self.done
             print(self.line(), file=self.stream, flush=True)
 
     def close(self) -> None:
-        """End the bar's line."""
+        """End the bar's line, or say the last count if no line has."""
         if self.tty:
             self.stream.write("\n")
             self.stream.flush()
+        elif self._said != self.done:
+            self.total = self.done  # the estimate was high (duplicates)
+            print(self.line(), file=self.stream, flush=True)

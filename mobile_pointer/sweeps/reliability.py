@@ -12,15 +12,16 @@ interval of ``scipy.stats.binomtest(k, n).proportion_ci(method="wilson")``
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
+import pyarrow as pa
 
 __all__ = [
     "CONFIDENCE",
     "FAILURE",
+    "errored_cases",
     "failed_cases",
     "failure_probability",
     "wilson_curve",
@@ -35,14 +36,31 @@ FAILURE = "the case failed, or its worst_error_ratio is over 1 (or missing)"
 CURVE_POINTS = 200
 
 
-def failed_cases(rows: Sequence[dict[str, Any]]) -> np.ndarray:
-    """Per row (in order): whether the case failed, as :data:`FAILURE` says."""
-    out = []
-    for row in rows:
-        ratio = row.get("worst_error_ratio")
-        good = ratio is not None and math.isfinite(ratio) and ratio <= 1.0
-        out.append(bool(row.get("error")) or not good)
-    return np.array(out, dtype=bool)
+def failed_cases(rows: pa.Table | Sequence[dict[str, Any]]) -> np.ndarray:
+    """Per row (in order): whether the case failed, as :data:`FAILURE` says.
+
+    Args:
+        rows: The stored rows, as a table (read column by column) or as dicts.
+    """
+    table = rows if isinstance(rows, pa.Table) else pa.Table.from_pylist(list(rows))
+    if not table.num_rows:
+        return np.zeros(0, dtype=bool)
+    ratio = (
+        table["worst_error_ratio"].to_numpy(zero_copy_only=False).astype(float)
+        if "worst_error_ratio" in table.column_names
+        else np.full(table.num_rows, np.nan)
+    )
+    with np.errstate(invalid="ignore"):
+        good = np.isfinite(ratio) & (ratio <= 1.0)
+    return errored_cases(table) | ~good
+
+
+def errored_cases(table: pa.Table) -> np.ndarray:
+    """Per row (in order): whether the case did not run to the end (``error``)."""
+    errored = np.zeros(table.num_rows, dtype=bool)
+    if "error" in table.column_names:
+        errored[:] = [bool(e) for e in table["error"].to_pylist()]
+    return errored
 
 
 def wilson_interval(
@@ -57,7 +75,9 @@ def wilson_interval(
     return float(ci.low), float(ci.high)
 
 
-def failure_probability(rows: Sequence[dict[str, Any]]) -> dict[str, Any] | None:
+def failure_probability(
+    rows: pa.Table | Sequence[dict[str, Any]],
+) -> dict[str, Any] | None:
     """The summary's entry: failures, cases, estimate and interval (None: no row)."""
     failed = failed_cases(rows)
     if not failed.size:

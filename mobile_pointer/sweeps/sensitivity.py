@@ -30,7 +30,6 @@ from .saltelli import CONFIDENCE, RESAMPLES, saltelli_sample, sobol_indices
 if TYPE_CHECKING:
     import pyarrow as pa
 
-    from .cases import Case
     from .spec import SweepSpec
 
 __all__ = [
@@ -177,37 +176,41 @@ def design_settings(spec: SweepSpec) -> Iterator[dict[str, Any]]:
 
 
 def _outputs(
-    spec: SweepSpec, cases: list[Case] | None, table: pa.Table
+    spec: SweepSpec, ids: list[str] | None, table: pa.Table
 ) -> tuple[list[float], list[int]]:
     """The metric per sample row, and the rows without one (failed, missing).
 
     A row is found by its case id: a point two trajectories share (Morris'
     grid) is one case, stored once, and gives both rows their metric.
     """
-    if cases is None:
-        from .cases import expand_cases
+    if ids is None:
+        from .cases import iter_cases
 
-        cases = expand_cases(spec)
-    by_id = {r["case_id"]: r for r in table.to_pylist()}
-    ordered = [by_id.get(c.id, {}) for c in cases]
+        ids = [c.id for c in iter_cases(spec)]
+    errors = table["error"].to_pylist()
+    values = table[spec.metric].to_pylist()
+    by_id = {
+        i: (e, v)
+        for i, e, v in zip(table["case_id"].to_pylist(), errors, values, strict=True)
+    }
     outputs, failed = [], []
-    for i, row in enumerate(ordered):
-        value = row.get(spec.metric)
-        if row.get("error") or value is None:
+    for i, ident in enumerate(ids):
+        error, value = by_id.get(ident, ("missing", None))
+        if error or value is None:
             failed.append(i)
         outputs.append(math.nan if value is None else float(value))
     return outputs, failed
 
 
 def sweep_sensitivity(
-    spec: SweepSpec, table: pa.Table, cases: list[Case] | None = None
+    spec: SweepSpec, table: pa.Table, ids: list[str] | None = None
 ) -> dict[str, Any] | None:
     """The indices of a ``saltelli`` or ``morris`` sweep (None for others).
 
     Args:
         spec: The sweep.
         table: Its stored rows.
-        cases: Its cases, in the sample's order (None: expanded here).
+        ids: Its cases' ids, in the sample's order (None: made here).
 
     Returns:
         ``design``, ``metric``, ``base_samples`` (Morris: trajectories, and
@@ -218,7 +221,7 @@ def sweep_sensitivity(
     """
     if spec.design == "random":
         return None
-    outputs, failed = _outputs(spec, cases, table)
+    outputs, failed = _outputs(spec, ids, table)
     head = {
         "design": spec.design,
         "metric": spec.metric,

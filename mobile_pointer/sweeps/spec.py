@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import hashlib
 import json
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -79,6 +79,7 @@ class SweepSpec:
             :mod:`~mobile_pointer.sweeps.sensitivity`.
         metric: The metric column whose indices a design estimates.
         levels: Grid levels of a Morris design (even).
+        count: Cases in all, duplicates counted (set when the file is read).
     """
 
     base: dict[str, Any]
@@ -93,6 +94,7 @@ class SweepSpec:
     design: str = "random"
     metric: str = "worst_error_ratio"
     levels: int = 4
+    count: int = 0
 
     @property
     def identity(self) -> str:
@@ -244,11 +246,11 @@ def parse_sweep(
         raise SweepFileError(
             "samples",
             samples,
-            f"at most {MAX_CASES} cases in all (each is resolved before any runs: "
-            "about 2 ms and 7 kB a case)",
+            f"at most {MAX_CASES} cases in all (each is resolved on the client "
+            "as it is dispatched: about 2 ms a case)",
             f"{count} cases",
         )
-    return spec
+    return replace(spec, count=count)
 
 
 def load_sweep(path: str | Path) -> SweepSpec:

@@ -8,14 +8,15 @@ design, the Sobol' indices or Morris' effects
 
 from __future__ import annotations
 
-import math
 from typing import Any
 
+import numpy as np
 import pyarrow as pa
+import pyarrow.compute as pc
 
-from .cases import Case
+from .cases import CaseLedger
 from .engine import SweepOutcome
-from .reliability import failure_probability
+from .reliability import errored_cases, failure_probability
 from .sensitivity import sweep_sensitivity
 from .spec import SweepSpec
 
@@ -31,19 +32,24 @@ __all__ = [
 WORST_SHOWN = 5
 
 
-def worst_cases(rows: list[dict[str, Any]], inputs: list[str], count: int) -> list:
-    """Failed cases first, then by ``max |e| after t_f / e_max``, largest first."""
+def worst_cases(table: pa.Table, inputs: list[str], count: int) -> list:
+    """Failed cases first, then by ``max |e| after t_f / e_max``, largest first.
 
-    def badness(row: dict[str, Any]) -> float:
-        if row.get("error"):
-            return math.inf
-        ratio = row.get("worst_error_ratio")
-        return -math.inf if ratio is None else ratio
-
-    ranked = sorted(rows, key=lambda r: (-badness(r), r["case"]))[:count]
+    Args:
+        table: The stored rows.
+        inputs: The input columns to show.
+        count: How many cases.
+    """
+    if not table.num_rows:
+        return []
+    ratio = table["worst_error_ratio"].to_numpy(zero_copy_only=False).astype(float)
+    badness = np.where(np.isnan(ratio), -np.inf, ratio)
+    badness[errored_cases(table)] = np.inf
+    case = table["case"].to_numpy()
+    order = np.lexsort((case, -badness))[:count]
     keep = ("case", "case_id", "gains", *inputs, "worst_error_ratio")
     out = []
-    for row in ranked:
+    for row in table.take(order).to_pylist():
         entry = {k: row.get(k) for k in keep}
         entry["max_error_after_tf"] = row.get("max_error_after_tf")
         entry["error"] = row.get("error")
@@ -51,41 +57,62 @@ def worst_cases(rows: list[dict[str, Any]], inputs: list[str], count: int) -> li
     return out
 
 
+def _numbered(table: pa.Table, ledger: CaseLedger) -> pa.Table:
+    """The rows with this sweep's numbering, whatever run stored them."""
+    index = ledger.index
+    numbers = pa.array([index[i] for i in table["case_id"].to_pylist()], pa.int64())
+    column = table.schema.get_field_index("case")
+    return table.set_column(
+        column, "case", numbers.cast(table.schema.field(column).type)
+    )
+
+
+def _count(table: pa.Table, name: str) -> int:
+    """Rows whose boolean column ``name`` is true."""
+    return int(pc.sum(table[name].fill_null(False)).as_py() or 0)
+
+
 def sweep_summary(
-    spec: SweepSpec, cases: list[Case], outcome: SweepOutcome, table: pa.Table
+    spec: SweepSpec, outcome: SweepOutcome, table: pa.Table
 ) -> dict[str, Any]:
-    """The summary document (``--json`` prints it)."""
-    index = {c.id: c.index for c in reversed(cases)}
-    rows = table.to_pylist()
-    for row in rows:  # this sweep's numbering, whatever run stored the row
-        row["case"] = index[row["case_id"]]
-    inputs = list(cases[0].inputs) if cases else []
-    failed = sum(1 for r in rows if r["error"])
-    met = sum(1 for r in rows if r["tolerance_met_at_tf"])
-    met_after = sum(1 for r in rows if r["tolerance_met"])
+    """The summary document (``--json`` prints it).
+
+    Args:
+        spec: The sweep.
+        outcome: What the engine did, with the ids of every case.
+        table: The sweep's stored rows.
+    """
+    ledger = outcome.cases
+    table = _numbered(table, ledger)
+    stored = table.num_rows
+    failed = int(errored_cases(table).sum())
+    met = _count(table, "tolerance_met_at_tf")
+    met_after = _count(table, "tolerance_met")
     estimated = spec.random_axes and spec.design == "random" and not spec.gains_only
     return {
         "sweep": spec.path,
-        "cases": len(index),
-        "duplicates": len(cases) - len(index),
-        "stored": len(rows),
+        "cases": len(ledger.index),
+        "duplicates": ledger.duplicates,
+        "stored": stored,
         "stored_before": outcome.already,
         "ran": outcome.ran,
         "failed": failed,
         "gains_only": spec.gains_only,
         "tolerance_met_at_tf": None if spec.gains_only else met,
         "fraction_tolerance_met_at_tf": (
-            None if spec.gains_only or not rows else met / len(rows)
+            None if spec.gains_only or not stored else met / stored
         ),
         "tolerance_met_after_tf": None if spec.gains_only else met_after,
-        "failure_probability": failure_probability(rows) if estimated else None,
-        "sensitivity": sweep_sensitivity(spec, table, cases),
+        "failure_probability": failure_probability(table) if estimated else None,
+        "sensitivity": sweep_sensitivity(spec, table, ledger.ids),
         "results": str(outcome.store.folder),
         "workers": outcome.workers,
         "scheduler": outcome.scheduler,
         "dashboard": outcome.dashboard,
         "wall_time_s": outcome.wall_time_s,
-        "worst": [] if spec.gains_only else worst_cases(rows, inputs, WORST_SHOWN),
+        "worst": (
+            [] if spec.gains_only else worst_cases(table, ledger.inputs, WORST_SHOWN)
+        ),
         "figures": [],
     }
 

@@ -17,11 +17,13 @@ import copy
 import time
 from typing import Any, TextIO
 
-from ..scenario import resolve_scenario, robot_for
-from .cases import Case
+from ..scenario import get_dotted, resolve_scenario, robot_for
+from .cases import case_scenario, case_settings
+from .spec import SweepSpec
 
 __all__ = [
     "COMPILED_METHODS",
+    "KIND_KEYS",
     "TINY_S",
     "compile_on_client",
     "load_in_worker",
@@ -31,6 +33,8 @@ __all__ = [
 
 #: The methods that may run the compiled loop.
 COMPILED_METHODS = ("RK45-fast", "auto")
+#: The scenario keys that decide which compiled specialisation a case needs.
+KIND_KEYS = ("robot.config", "controller.rate", "simulation.method")
 #: Simulated time of a warm-up run [s] (its compile does not depend on it).
 TINY_S = 0.01
 _loaded = False
@@ -41,20 +45,35 @@ def uses_compiled(scenario: dict[str, Any]) -> bool:
     return scenario.get("simulation", {}).get("method", "auto") in COMPILED_METHODS
 
 
-def representatives(cases: list[Case]) -> list[Case]:
-    """One case of each kind the compiled loop specialises on.
+def _kind(scenario: dict[str, Any]) -> tuple[Any, ...]:
+    """A scenario's values of :data:`KIND_KEYS` (nested tables)."""
+    return tuple(get_dotted(scenario, k)[1] for k in KIND_KEYS)
+
+
+def representatives(spec: SweepSpec) -> list[dict[str, Any]]:
+    """One resolved scenario of each kind the compiled loop specialises on.
 
     The kind is the robot (a real head's IK is compiled apart from the
     paper's) and whether a controller rate is set (the plant alone between
-    ticks, or the whole loop).
+    ticks, or the whole loop), among the cases that may use the compiled
+    loop. It is read from the axes' values and the (resolved) base, so only
+    one case of each kind is resolved here, not the whole sweep.
     """
-    found: dict[tuple[Any, bool], Case] = {}
-    for case in cases:
-        if case.error or not uses_compiled(case.scenario):
+    varying = [a.key for a in spec.axes if a.key in KIND_KEYS]
+    base = _kind(spec.base)
+    found: dict[tuple[Any, bool], dict[str, Any]] = {}
+    for settings in case_settings(spec):
+        values = dict(zip(KIND_KEYS, base, strict=True))
+        values.update((k, settings[k]) for k in varying if k in settings)
+        robot, rate, method = values.values()
+        kind = (robot, (rate or 0.0) > 0.0)
+        if kind in found or method not in COMPILED_METHODS:
             continue
-        robot = case.scenario.get("robot", {}).get("config")
-        rate = case.scenario.get("controller", {}).get("rate", 0.0) > 0.0
-        found.setdefault((robot, rate), case)
+        scenario, error = case_scenario(spec, settings)
+        if not error:
+            found[kind] = scenario
+            if not varying:  # one kind in all
+                break
     return list(found.values())
 
 
@@ -66,9 +85,7 @@ def _tiny(scenario: dict[str, Any]) -> dict[str, Any]:
     return data
 
 
-def compile_on_client(
-    cases: list[Case], source: str | None, stream: TextIO | None = None
-) -> float:
+def compile_on_client(spec: SweepSpec, stream: TextIO | None = None) -> float:
     """Compile the loop here if its cache is cold and some case may use it.
 
     One tiny run (``TINY_S``) of each kind of case (:func:`representatives`)
@@ -76,21 +93,21 @@ def compile_on_client(
     run that fails is no error here: its case will say why when it runs.
 
     Args:
-        cases: The cases to run.
-        source: Where relative paths of the scenarios start.
+        spec: The sweep.
         stream: Where to say that it compiles (nothing if None).
 
     Returns:
         The seconds it took [s] (0: nothing to compile).
     """
-    kinds = representatives(cases)
+    from ..simulation.fast.cache import cache_folder, is_cold
+
+    if spec.gains_only or not is_cold(cache_folder()):
+        return 0.0
+    kinds = representatives(spec)
     if not kinds:
         return 0.0
     from ..simulation import PointingSimulation
-    from ..simulation.fast.cache import cache_folder, is_cold
 
-    if not is_cold(cache_folder()):
-        return 0.0
     if stream is not None:
         print(
             f"compiling the fast path here before dispatching ({len(kinds)} kind(s) "
@@ -99,11 +116,11 @@ def compile_on_client(
             flush=True,
         )
     start = time.perf_counter()
-    for case in kinds:
+    for data in kinds:
         try:
-            scenario = resolve_scenario(_tiny(case.scenario), source)
+            scenario = resolve_scenario(_tiny(data), spec.source)
             simulation = PointingSimulation(robot_for(scenario), scenario)
-            simulation.run(case.gains)  # type: ignore[arg-type]
+            simulation.run(spec.gains[0])  # type: ignore[arg-type]
         except Exception:  # the case itself reports it
             continue
     return time.perf_counter() - start

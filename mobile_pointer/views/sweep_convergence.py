@@ -20,8 +20,7 @@ __all__ = ["convergence_figure"]
 
 def convergence_figure(table: pa.Table) -> Figure:
     """The failure-probability estimate and its interval against the cases run."""
-    rows = sorted(table.to_pylist(), key=lambda r: r["case"])
-    curve = wilson_curve(failed_cases(rows))
+    curve = wilson_curve(failed_cases(table.sort_by("case")))
     n, estimate = curve["n"], curve["estimate"]
     figure = Figure(figsize=(8.0, 4.6), layout="constrained")
     ax = figure.subplots()

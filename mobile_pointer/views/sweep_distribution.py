@@ -59,7 +59,7 @@ def worst_lines(spec: SweepSpec, table: pa.Table) -> list[str]:
     inputs = [
         c for c in table.column_names if any(c.startswith(a.key) for a in spec.axes)
     ]
-    worst = worst_cases(table.to_pylist(), inputs, WORST_LISTED)
+    worst = worst_cases(table, inputs, WORST_LISTED)
     rows: list[tuple[str, list[str]]] = [
         ("case", [str(r["case"]) for r in worst]),
         (

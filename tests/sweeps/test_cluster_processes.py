@@ -138,7 +138,7 @@ def reference(tmp_path_factory: pytest.TempPathFactory) -> list[dict]:
     spec = load_sweep(config)
     cases = expand_cases(spec)
     found = run_batch([_task(c, spec) for c in cases])
-    table = pa.Table.from_pylist(found, schema=row_schema(cases)).to_pylist()
+    table = pa.Table.from_pylist(found, schema=row_schema(cases[0])).to_pylist()
     kept = [{k: v for k, v in r.items() if k not in VOLATILE} for r in table]
     return sorted(kept, key=lambda r: r["case_id"])
 

@@ -56,7 +56,7 @@ def test_a_batch_row_is_the_row_of_a_fresh_single_run(tmp_path, method):
     cases = expand_cases(spec)
     tasks = [_task(c, spec) for c in cases]
     rows = run_batch(tasks)
-    arrow = run_arrow(tasks, row_schema(cases)).to_pylist()
+    arrow = run_arrow(tasks, row_schema(cases[0])).to_pylist()
     fresh = _fresh_row(cases[-1].scenario)
     for row in (rows[-1], arrow[-1]):
         assert row["error"] is None
@@ -169,9 +169,9 @@ def test_a_record_batch_is_stored_as_its_rows(tmp_path):
     spec = load_sweep(write(tmp_path / "s.toml", SWEEP.format(method="RK45-fast")))
     cases = expand_cases(spec)
     tasks = [_task(c, spec) for c in cases]
-    batch = run_arrow(tasks, row_schema(cases))
+    batch = run_arrow(tasks, row_schema(cases[0]))
     assert isinstance(batch, pa.RecordBatch) and batch.num_rows == 3
-    with open_store(spec, cases, tmp_path / "out") as store:
+    with open_store(spec, cases[0], tmp_path / "out") as store:
         store.write(batch)
         back = store.read().to_pylist()
     assert back == batch.to_pylist()
@@ -193,3 +193,48 @@ def test_local_workers_run_without_the_statistical_profiler():
     import dask
 
     assert dask.config.get(key) is True  # this process keeps Dask's default
+
+
+LAZY = """
+samples = 120
+seed = 7
+gains_only = true
+batch = 5
+[[axis]]
+key = "arm.initial_position"
+uniform = [[-1.0, -0.3], [1.0, 0.3]]
+"""
+
+
+def test_cases_are_made_as_they_are_dispatched(tmp_path, monkeypatch):
+    """The client holds a few batches of cases, not the sweep: at each stored
+    chunk, the cases made so far exceed the rows stored by at most the
+    batches in flight; and every case is stored once, in the file's order."""
+    from mobile_pointer.sweeps import EngineOptions, iter_cases, run_sweep
+    from mobile_pointer.sweeps.dispatch import IN_FLIGHT
+    from mobile_pointer.sweeps.store import ResultStore
+
+    spec = load_sweep(write(tmp_path / "s.toml", LAZY))
+    made: list[int] = []
+
+    def counted():
+        for case in iter_cases(spec):
+            made.append(case.index)
+            yield case
+
+    ahead: list[int] = []
+    real = ResultStore.write
+
+    def write_chunk(self, rows):
+        path = real(self, rows)
+        ahead.append(len(made) - self.read().num_rows)
+        return path
+
+    monkeypatch.setattr(ResultStore, "write", write_chunk)
+    outcome = run_sweep(spec, counted(), tmp_path / "out", EngineOptions(workers=1))
+    assert len(made) == spec.count == 120 and outcome.ran == 120
+    assert len(ahead) == 120 // 5 and max(ahead) <= IN_FLIGHT * 5
+    assert ahead[0] == IN_FLIGHT * 5  # taken only as batches went out
+    stored = outcome.store.read()
+    assert stored.column("case").to_pylist() == list(range(120))
+    assert outcome.cases.ids == [c.id for c in expand_cases(spec)]

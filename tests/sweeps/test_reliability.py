@@ -66,23 +66,24 @@ def test_the_curve_ends_at_the_estimate_and_narrows() -> None:
 
 
 def test_the_summary_holds_it_for_random_sweeps_only(tmp_path) -> None:
+    from mobile_pointer.sweeps import CaseLedger, expand_cases
     from mobile_pointer.sweeps.summary import sweep_summary, sweep_text
     from tests.views.test_sweep_figures import _sweep, _table
 
-    outcome = SimpleNamespace(
-        store=SimpleNamespace(folder=tmp_path), already=0, ran=0, workers=1,
-        scheduler="", dashboard="", wall_time_s=0.0,
-    )  # fmt: skip
-    spec = _sweep("sweep_monte_carlo.toml", samples=40)
-    from mobile_pointer.sweeps import expand_cases
+    def outcome(cases):
+        return SimpleNamespace(
+            store=SimpleNamespace(folder=tmp_path), already=0, ran=0, workers=1,
+            scheduler="", dashboard="", wall_time_s=0.0, cases=CaseLedger.of(cases),
+        )  # fmt: skip
 
+    spec = _sweep("sweep_monte_carlo.toml", samples=40)
     cases = expand_cases(spec)
     table = _table(
         spec,
         lambda x: (0.001, 0.004 + 0.01 * x["model_error.payload_mass"]),
         failed=lambda x: x["arm.initial_position[0]"] > 2.5,
     )
-    document = sweep_summary(spec, cases, outcome, table)
+    document = sweep_summary(spec, outcome(cases), table)
     rows = table.to_pylist()
     k = sum(1 for r in rows if r["error"] or r["worst_error_ratio"] > 1)
     chance = document["failure_probability"]
@@ -94,6 +95,6 @@ def test_the_summary_holds_it_for_random_sweeps_only(tmp_path) -> None:
     grid_cases = expand_cases(grid)
     grid_table = _table(grid, lambda x: (0.001, 0.002))
     assert (
-        sweep_summary(grid, grid_cases, outcome, grid_table)["failure_probability"]
+        sweep_summary(grid, outcome(grid_cases), grid_table)["failure_probability"]
         is None
     )

@@ -60,11 +60,11 @@ def test_rows_hold_the_runs_metrics_and_a_failing_case_its_error(
         capture_output=True,
         text=True,
     ).stdout.strip()
-    store = open_store(spec, cases, tmp_path / "out")
+    store = open_store(spec, cases[0], tmp_path / "out")
     (store.folder / f".part-{dead}-x.parquet.tmp").write_bytes(b"half a chunk")
     (store.folder / f".part-{os.getpid()}-y.parquet.tmp").write_bytes(b"writing")
     store.close()
-    store = open_store(spec, cases, tmp_path / "out")  # a restart
+    store = open_store(spec, cases[0], tmp_path / "out")  # a restart
     names = sorted(p.name for p in store.folder.glob("*.tmp"))
     assert names == [f".part-{os.getpid()}-y.parquet.tmp"]  # a live writer's kept
     first, second = store.write(rows[:2]), store.write(rows[2:])
@@ -74,7 +74,7 @@ def test_rows_hold_the_runs_metrics_and_a_failing_case_its_error(
     assert back["max_error_after_tf"] == rows[2]["max_error_after_tf"]
     assert store.read({cases[2].id}).num_rows == 1
     store.close()
-    with open_store(spec, cases, tmp_path / "out") as reopened:
+    with open_store(spec, cases[0], tmp_path / "out") as reopened:
         assert reopened.parts() == [first, second]
 
 
@@ -85,21 +85,21 @@ def test_a_folder_holds_one_sweep(tmp_path: Path) -> None:
     """Another sweep (another identity) is refused, naming the owner."""
     mine = load_sweep(write(tmp_path / "mine.toml", SWEEP))
     other = load_sweep(write(tmp_path / "other.toml", OTHER))
-    open_store(mine, expand_cases(mine), tmp_path / "out").close()
+    open_store(mine, expand_cases(mine)[0], tmp_path / "out").close()
     with pytest.raises(mp.OutputFolderError, match="another sweep.*mine.toml"):
-        open_store(other, expand_cases(other), tmp_path / "out")
+        open_store(other, expand_cases(other)[0], tmp_path / "out")
     # The same sweep again resumes (its file may be rewritten, same content).
     again = load_sweep(write(tmp_path / "again.toml", SWEEP))
-    open_store(again, expand_cases(again), tmp_path / "out").close()
+    open_store(again, expand_cases(again)[0], tmp_path / "out").close()
 
 
 def test_a_running_sweep_holds_its_folder(tmp_path: Path) -> None:
     spec = load_sweep(write(tmp_path / "s.toml", SWEEP))
-    running = open_store(spec, expand_cases(spec), tmp_path / "out")
+    running = open_store(spec, expand_cases(spec)[0], tmp_path / "out")
     with pytest.raises(mp.OutputFolderError, match="a sweep is running into it"):
-        open_store(spec, expand_cases(spec), tmp_path / "out")
+        open_store(spec, expand_cases(spec)[0], tmp_path / "out")
     running.close()
-    open_store(spec, expand_cases(spec), tmp_path / "out").close()
+    open_store(spec, expand_cases(spec)[0], tmp_path / "out").close()
 
 
 @pytest.mark.parametrize("content", [["sweep_axis.png"], ["cases", "notes.txt"]])
@@ -110,7 +110,7 @@ def test_a_users_folder_is_refused_and_nothing_is_created(tmp_path, content):
     for name in content:
         (out / name).mkdir() if name == "cases" else (out / name).write_text("mine")
     with pytest.raises(mp.OutputFolderError, match="no .mobile-pointer.json"):
-        open_store(spec, expand_cases(spec), out)
+        open_store(spec, expand_cases(spec)[0], out)
     assert sorted(p.name for p in out.iterdir()) == sorted(content)
     assert (out / content[-1]).read_text() == "mine"
 
@@ -119,11 +119,11 @@ def test_the_root_and_a_link_into_a_users_folder_are_refused(tmp_path):
     spec = load_sweep(write(tmp_path / "s.toml", SWEEP))
     cases = expand_cases(spec)
     with pytest.raises(mp.OutputFolderError, match="root folder"):
-        open_store(spec, cases, Path("/"))
+        open_store(spec, cases[0], Path("/"))
     users = tmp_path / "users"
     users.mkdir()
     (users / "thesis.tex").write_text("mine")
     (tmp_path / "link").symlink_to(users)
     with pytest.raises(mp.OutputFolderError, match="no .mobile-pointer.json"):
-        open_store(spec, cases, tmp_path / "link")
+        open_store(spec, cases[0], tmp_path / "link")
     assert [p.name for p in users.iterdir()] == ["thesis.tex"]

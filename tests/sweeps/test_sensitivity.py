@@ -112,7 +112,7 @@ def test_failed_cases_are_named_and_nothing_is_estimated(tmp_path) -> None:
     cases = expand_cases(spec)
     metric = [1.0 + c.inputs["model_error.payload_mass"] for c in cases]
     metric[3] = None
-    result = sweep_sensitivity(spec, _rows(spec, cases, metric), cases)
+    result = sweep_sensitivity(spec, _rows(spec, cases, metric), [c.id for c in cases])
     assert result["failed_cases"] == [3] and "indices" not in result
     assert "(cases 3)" in result["error"] and "need every sample" in result["error"]
     metric[3] = 1.0

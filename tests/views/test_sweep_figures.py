@@ -69,7 +69,7 @@ def _table(spec, error_of, failed=lambda inputs: False) -> pa.Table:
         row["tolerance_met_at_tf"] = 0.6 * max(pan, tilt) <= E_MAX
         row["tolerance_met"] = max(pan, tilt) <= E_MAX
         rows.append(row)
-    return pa.Table.from_pylist(rows, schema=row_schema(cases))
+    return pa.Table.from_pylist(rows, schema=row_schema(cases[0]))
 
 
 @pytest.fixture
