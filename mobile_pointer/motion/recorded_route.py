@@ -22,7 +22,13 @@ from .formulas import constant_rates, recorded_path
 from .piecewise import PiecewiseCubic
 from .tables import read_table
 
-__all__ = ["MAX_SIDE_SLIP", "MAX_SMOOTHED_RECORDS", "RecordedDrive"]
+__all__ = [
+    "MAX_SIDE_SLIP",
+    "MAX_SMOOTHED_RECORDS",
+    "MIN_SMOOTHED_RECORDS",
+    "RecordedDrive",
+    "thinned",
+]
 
 #: Default bound on the record's side slip [m/s]: a wheel that slides more
 #: than this is not following the differential-drive model.
@@ -33,6 +39,8 @@ MAX_SIDE_SLIP = 0.05
 #: build near 10 s, and 2000 records still resolve an hour of driving every
 #: 1.8 s (a minute of 100 Hz odometry every 30 ms).
 MAX_SMOOTHED_RECORDS = 2000
+#: Fewest records smoothed: ``make_smoothing_spline`` needs five points.
+MIN_SMOOTHED_RECORDS = 5
 #: Most nodes of the platform's position table along a record (the nodes are
 #: 0.02 s apart up to 400 s of record, farther apart beyond): an hour's
 #: record builds in seconds, and the smoothed record varies slowly between.
@@ -67,8 +75,8 @@ class RecordedDrive:
         from scipy.interpolate import CubicHermiteSpline, make_smoothing_spline
 
         bound = require_positive("max_side_slip", max_side_slip, "a speed")
-        table = read_table(path, _COLUMNS, min_rows=4)
-        kept = _thinned(len(table["t"]), MAX_SMOOTHED_RECORDS)
+        table = read_table(path, _COLUMNS, min_rows=MIN_SMOOTHED_RECORDS)
+        kept = thinned(len(table["t"]), MAX_SMOOTHED_RECORDS)
         t = (np.array(table["t"]) - table["t"][0])[kept]
         heading = np.unwrap(table["heading"])[kept]
         self.records = len(table["t"])
@@ -156,7 +164,7 @@ class RecordedDrive:
         return constant_rates(s, turned, speed, yaw_rate, t - self.end_time)
 
 
-def _thinned(count: int, most: int) -> np.ndarray:
+def thinned(count: int, most: int) -> np.ndarray:
     """Indices of at most ``most`` of ``count`` records, evenly spaced, ends kept."""
     if count <= most:
         return np.arange(count)

@@ -102,7 +102,10 @@ def test_a_sliding_record_is_refused_with_the_row(tmp_path, default_path):
     ("text", "match"),
     [
         ("t,x,y\n0,0,0\n", "missing column"),
-        ("t,x,y,heading\n0,0,0,0\n", "at least 4 data rows"),
+        ("t,x,y,heading\n0,0,0,0\n", "at least 5 data rows"),
+        # four good rows: too few for scipy's smoothing spline (was a bare
+        # ValueError from scipy)
+        ("t,x,y,heading\n0,0,0,0\n1,1,0,0\n2,2,0,0\n3,3,0,0\n", "at least 5 data"),
         ("t,x,y,heading\n0,0,0,0\n1,nan,0,0\n2,0,0,0\n3,0,0,0\n", "row 3, column 'x'"),
         ("t,x,y,heading\n0,0,0,0\n1,0,0,0\n1,0,0,0\n3,0,0,0\n", "row 4, column 't'"),
         ("t,x,y,heading\n0,0,0,0\n2,0,0,0\n1,0,0,0\n3,0,0,0\n", "row 4, column 't'"),
