@@ -1,4 +1,9 @@
-"""Pointing: where the arm must point, and how fast that changes (Eq. 6)."""
+"""Pointing: where the arm must point, and how fast that changes (Eq. 6).
+
+From a level base moving in the plane (:class:`PointingIK`,
+:class:`HeadPointingIK`) or one that also rolls, pitches and heaves
+(:class:`SpatialPointingIK`).
+"""
 
 from .head_ik import HeadPointingIK
 from .ik import (
@@ -9,6 +14,7 @@ from .ik import (
     wrap_angle,
 )
 from .line_of_sight import line_of_sight_error
+from .spatial import SpatialPointing, SpatialPointingIK, target_in_base
 
 __all__ = [
     "MIN_HORIZONTAL_DISTANCE",
@@ -16,6 +22,9 @@ __all__ = [
     "Pointing",
     "PointingIK",
     "PointingReference",
+    "SpatialPointing",
+    "SpatialPointingIK",
     "line_of_sight_error",
+    "target_in_base",
     "wrap_angle",
 ]
