@@ -60,8 +60,14 @@ REFERENCE_EVALUATION_S = 130e-6
 COMPILED_EVALUATION_S = 10e-6
 #: Importing the compiled path in a new process (numba, its modules) [s].
 COMPILED_IMPORT_S = 0.35
+# The load, measured again at 17:41-17:47 with benchmarks/load.py (5 new
+# processes per scenario kind, the tree before and after the light load
+# side by side, load average 2-3): 0.68-0.88 s before, 0.30-0.42 s after,
+# after / before 0.41-0.59 (median 0.45) for the paper run, the paper robot
+# at 100 Hz and TIAGo alike; the 0.5 s above scaled by it. (numba no longer
+# sets up its compiler to load: ``fast.cache.LoadingCache``.)
 #: Loading numba's cache of it: the warm-up run's first calls [s].
-COMPILED_LOAD_S = 0.5
+COMPILED_LOAD_S = 0.25
 #: Simulated time of the warm-up run that loads the compiled code [s].
 WARM_UP_S = 0.01
 _FAST = f"{__package__}.fast"

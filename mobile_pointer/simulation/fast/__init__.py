@@ -11,12 +11,14 @@ and the codes; :mod:`.driver` makes the Pinocchio calls in between;
 compiled code per version of the sources.
 """
 
-from .cache import compiled_here
+from .cache import compiled_here, load_lightly
 
 with compiled_here():
     from . import jit  # noqa: F401  (before any compiled module: the formulas)
     from .driver import FastLoop, FastSolution
     from .path import FastPath
     from .tables import LoopTable, loop_table
+
+load_lightly(__name__)  # the compiled modules, imported by now
 
 __all__ = ["FastLoop", "FastPath", "FastSolution", "LoopTable", "loop_table"]

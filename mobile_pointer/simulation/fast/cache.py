@@ -1,16 +1,16 @@
-"""Where numba keeps the fast path's compiled code: a folder per version.
+"""Where numba keeps the fast path's compiled code, and how a process loads it.
 
-numba checks a cached function against its own file only, not against the
-compiled functions and constants it takes from other files, so an edit to
-:mod:`.motion` would leave :mod:`.dp5`'s cached code stale. The cache folder
-is therefore named by a hash of every source the compiled code reads
-(``SOURCES``) and of numba's version: any change there compiles afresh
-(about 30 s of CPU, once). The folder is the package's ``__pycache__`` if writable, else
+numba checks a cached function against its own file only, so the cache
+folder is named by a hash of every source the compiled code reads
+(``SOURCES``) and of numba's version: any change compiles afresh (about 30 s
+of CPU, once). The folder is the package's ``__pycache__`` if writable, else
 ``$NUMBA_CACHE_DIR``, ``~/.cache/mobile-pointer`` or the temporary folder.
 
-numba loads a function's cached code (or compiles it) at its first call, so
-the first run of a process would pay it inside its integration time:
-:func:`load_once` pays it in a warm-up run instead, timed apart.
+A function's cached code loads at its first call: :func:`load_once` pays it
+in a warm-up run, timed apart. numba would set up its whole compiler first
+(0.5-0.6 s of a 0.7-0.9 s load on 2026-12-18, ``benchmarks/load.py``), which
+compiled code does not use: the fast path's functions load as
+:class:`LoadingCache`, starting only numba's runtime (0.3-0.4 s in all).
 """
 
 from __future__ import annotations
@@ -20,22 +20,29 @@ import functools
 import hashlib
 import logging
 import os
+import sys
 import tempfile
 import threading
 import time
 from collections.abc import Callable, Iterator
 from pathlib import Path
+from typing import Any
 
 import numba
 from numba.core import config as numba_config
+from numba.core.caching import FunctionCache
+from numba.core.registry import CPUDispatcher
+from numba.core.runtime import rtsys
 
 __all__ = [
     "SOURCES",
+    "LoadingCache",
     "cache_folder",
     "compile_notice",
     "compiled_here",
     "is_cold",
     "is_loaded",
+    "load_lightly",
     "load_once",
 ]
 
@@ -113,6 +120,52 @@ def compiled_here() -> Iterator[Path]:
         numba_config.CACHE_DIR = previous  # type: ignore[attr-defined]
 
 
+class LoadingCache(FunctionCache):
+    """numba's cache of one function, loaded without setting up the compiler.
+
+    numba's ``Cache.load_overload`` refreshes the target context first (its
+    lowering registries, for a compile); a load needs only the runtime
+    (NRT), which the refresh would start. A miss returns None, and numba
+    compiles as ever (refreshing the context then).
+    """
+
+    def load_overload(self, sig: Any, target_context: Any) -> Any:
+        """The cached code of signature ``sig``, or None (numba compiles)."""
+        try:  # numba's private steps of a load (checked in test_load.py)
+            guard = self._guard_against_spurious_io_errors
+            load = self._load_overload
+        except AttributeError:  # another numba: its own load, compiler and all
+            return super().load_overload(sig, target_context)
+        rtsys.initialize(target_context)  # what the refresh did for the load
+        with guard():
+            return load(sig, target_context)
+
+
+def load_lightly(package: str) -> int:
+    """Make the package's cached numba functions load as :class:`LoadingCache`.
+
+    Each function keeps its cache (its folder, its index): only the class
+    changes, which adds no state (making new caches would cost 13 ms).
+
+    Returns:
+        How many functions it changed.
+    """
+    count = 0
+    for name, module in tuple(sys.modules.items()):
+        if not name.startswith(f"{package}."):
+            continue
+        for value in vars(module).values():
+            function_cache = getattr(value, "_cache", None)
+            if (
+                isinstance(value, CPUDispatcher)
+                and type(function_cache) is FunctionCache  # numba's own, enabled
+                and value.py_func.__module__ == name
+            ):
+                function_cache.__class__ = LoadingCache
+                count += 1
+    return count
+
+
 #: The measured cold compile on this project's 2-core machines [s of CPU].
 COMPILE_SECONDS = 35
 #: Seconds between the "still compiling" lines.
@@ -171,7 +224,7 @@ def load_once(warm_up: Callable[[], object]) -> float:
 
     Args:
         warm_up: A tiny run of the compiled path: its first calls load
-            numba's cache (about 0.5 s), or compile on a cold one.
+            numba's cache (about 0.3 s), or compile on a cold one.
 
     Returns:
         The seconds it took [s]; 0 once the process has loaded it.

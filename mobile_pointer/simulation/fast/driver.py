@@ -71,8 +71,15 @@ class FastSolution:
         return states[:, 0] if np.ndim(t) == 0 else states
 
     def at_stop(self, times: np.ndarray) -> np.ndarray:
-        """1.0 where a joint is held at a stop, else 0.0: shape (n, 2)."""
-        return (modes(self.steps, np.asarray(times, dtype=float)) != 0.0).astype(float)
+        """1.0 where a joint is held at a stop, else 0.0: shape (n, 2).
+
+        A run in which no joint was held needs no look-up: nor does a new
+        process load the compiled one for it.
+        """
+        times = np.asarray(times, dtype=float)
+        if not self.steps[:, SIDE_COLUMN : SIDE_COLUMN + 2].any():
+            return np.zeros((times.shape[0], 2))
+        return (modes(self.steps, times) != 0.0).astype(float)
 
     def record(self, end: float) -> StopRecord:
         """The stops' metrics of the run up to ``end`` [s]."""

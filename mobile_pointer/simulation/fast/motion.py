@@ -8,7 +8,6 @@ out of them.
 
 from __future__ import annotations
 
-import numpy as np
 from numba import njit
 
 from ...motion.curve_formulas import (
@@ -29,14 +28,48 @@ from ...motion.formulas import (
 )
 from .tables import FIXED, ORBIT, RECORDED, VELOCITY, WAYPOINTS
 
-__all__ = ["platform_state", "spline", "target_state"]
+__all__ = ["bisect_left", "bisect_right", "platform_state", "spline", "target_state"]
+
+
+@njit(cache=True, inline="always")
+def bisect_right(a, x):
+    """``bisect.bisect_right``: the index after the last ``a[i] <= x`` (a sorted).
+
+    ``np.searchsorted(a, x, side="right")`` for a sorted ``a`` and x not NaN,
+    without numba's ``arraymath``, which a new process would import to load
+    the compiled code (about 30 ms).
+    """
+    lo, hi = 0, a.shape[0]
+    while lo < hi:
+        mid = (lo + hi) // 2
+        if x < a[mid]:
+            hi = mid
+        else:
+            lo = mid + 1
+    return lo
+
+
+@njit(cache=True, inline="always")
+def bisect_left(a, x):
+    """``bisect.bisect_left``: the index of the first ``a[i] >= x`` (a sorted).
+
+    ``np.searchsorted(a, x, side="left")`` for a sorted ``a`` and x not NaN.
+    """
+    lo, hi = 0, a.shape[0]
+    while lo < hi:
+        mid = (lo + hi) // 2
+        if a[mid] < x:
+            lo = mid + 1
+        else:
+            hi = mid
+    return lo
 
 
 @njit(cache=True)
 def spline(breaks, coefficients, u, j):
     """``PiecewiseCubic.evaluate`` of component j: value, first, second, third."""
     u = min(max(u, breaks[0]), breaks[-1])
-    i = min(np.searchsorted(breaks, u, side="right") - 1, coefficients.shape[0] - 1)
+    i = min(bisect_right(breaks, u) - 1, coefficients.shape[0] - 1)
     c = coefficients[i]
     value, first, second = cubic(c[0, j], c[1, j], c[2, j], c[3, j], u - breaks[i])
     return value, first, second, 6.0 * c[0, j]
@@ -46,7 +79,7 @@ def spline(breaks, coefficients, u, j):
 def _wheel_path(t, times, right, left, angles, half_radius, ratio):
     """``WheelDrive.path`` from the wheel-speed knots."""
     n = times.shape[0]
-    i = np.searchsorted(times, t, side="right") - 1
+    i = bisect_right(times, t) - 1
     if i >= n - 1:  # after the last knot: constant speeds
         wheels = constant_rates(
             angles[n - 1, 0], angles[n - 1, 1], right[n - 1], left[n - 1], t - times[-1]
@@ -72,7 +105,7 @@ def _waypoint_path(t, scalars, grid, grid_angle, curve_breaks, curve, arc_breaks
     u = spline(arc_breaks, arc, s, 0)[0]
     _, dx, ddx, dddx = spline(curve_breaks, curve, u, 0)
     _, dy, ddy, dddy = spline(curve_breaks, curve, u, 1)
-    k = min(max(np.searchsorted(grid, u, side="right") - 1, 0), grid.shape[0] - 1)
+    k = min(max(bisect_right(grid, u) - 1, 0), grid.shape[0] - 1)
     return tangent_path(
         s, (dx, dy), (ddx, ddy), (dddx, dddy), grid_angle[k], scalars[5], speed, acc
     )
@@ -101,7 +134,7 @@ def _position(t, nodes, nx, ny, heading, speed, yaw_rate):
         return arc_position(
             nx[m - 1, 0], ny[m - 1, 0], t - nodes[m - 1], heading, speed, yaw_rate
         )
-    k = np.searchsorted(nodes, t, side="right") - 1
+    k = bisect_right(nodes, t) - 1
     h = nodes[k + 1] - nodes[k]
     basis = quintic_hermite_basis(h, (t - nodes[k]) / h)
     return (

@@ -19,6 +19,7 @@ from ...pointing.formulas import wrap_angle
 from ..samples import COLUMN
 from .kernels import prepare, solve_arm
 from .layout import PROGRESS, SLOT, Request, Status
+from .motion import bisect_left
 
 __all__ = [
     "FIRST_COLUMN",
@@ -63,7 +64,7 @@ def find_step(steps, t):
     ``Segments``): the state just after an impact, in its new mode.
     """
     n = steps.shape[0]
-    k = min(max(np.searchsorted(steps[:, 0], t, side="left") - 1, 0), n - 1)
+    k = min(max(bisect_left(steps[:, 0], t) - 1, 0), n - 1)
     if k + 1 < n and steps[k + 1, FIRST_COLUMN] == 1.0 and steps[k + 1, 0] == t:
         k += 1
     return k
