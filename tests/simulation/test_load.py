@@ -75,3 +75,19 @@ def test_a_new_process_loads_without_numbas_compiler_and_runs_the_same(robot):
     assert child["columns"].keys() == here.columns.keys()
     for name, values in child["columns"].items():
         assert np.array_equal(np.array(values), here.columns[name]), name
+
+
+def test_a_numba_without_the_private_load_steps_loads_its_own_way(monkeypatch):
+    """If numba renames the steps LoadingCache calls, its own load runs."""
+    from numba.core.caching import Cache
+
+    from mobile_pointer.simulation.fast.cache import LoadingCache
+
+    calls: list[str] = []
+    monkeypatch.delattr(Cache, "_load_overload")
+    monkeypatch.setattr(
+        Cache, "load_overload", lambda self, sig, context: calls.append(sig) or "own"
+    )
+    cache = object.__new__(LoadingCache)
+    assert cache.load_overload("(float64,)", None) == "own"
+    assert calls == ["(float64,)"]
