@@ -23,6 +23,7 @@ from ..errors import InvalidInputError
 __all__ = [
     "CONNECT_TIMEOUT",
     "MAX_FRAME_BYTES",
+    "SCHEDULER_CONFIG",
     "WORKER_BYTES",
     "WORKER_CONFIG",
     "check_scheduler",
@@ -41,6 +42,12 @@ WORKERS_PER_CORE = 2
 _HANDSHAKE_BYTES = 1 << 16
 #: Dask settings of the local workers (passed on by their nannies).
 WORKER_CONFIG = {"distributed.worker.profile.enabled": False}
+#: Dask settings of the local scheduler, which runs in the client's process.
+#: Its debugging log of task transitions keeps the last 1000 by default, and
+#: each holds on to its task's cases: 0.5 MB a 50-case batch, up to 250 MB
+#: (measured on 2026-12-18: the client grew 75 kB a 4-case batch until 500
+#: batches, and not at all with 10 entries).
+SCHEDULER_CONFIG = {"distributed.admin.low-level-log-length": 10}
 
 
 def _available_memory() -> int:
@@ -164,7 +171,7 @@ def client_for(scheduler: str | None, workers: int | None) -> tuple[Any, Any]:
 
     # The workers' statistical profiler samples the running case's stack
     # every 10 ms (for the dashboard's profile page): a few % of each case.
-    with dask.config.set(WORKER_CONFIG):
+    with dask.config.set({**WORKER_CONFIG, **SCHEDULER_CONFIG}):
         cluster = LocalCluster(
             n_workers=check_workers(workers),
             threads_per_worker=1,

@@ -178,7 +178,9 @@ def test_a_record_batch_is_stored_as_its_rows(tmp_path):
 
 
 def test_local_workers_run_without_the_statistical_profiler():
-    """Each local worker's config has the profiler off; the scheduler on loopback."""
+    """Each local worker's config has the profiler off; the scheduler on loopback,
+    keeping 10 task transitions in its log (not Dask's 1000, each holding its
+    task's cases in the client's process)."""
     from mobile_pointer.sweeps.cluster import WORKER_CONFIG, client_for
 
     client, cluster = client_for(None, 1)
@@ -187,6 +189,7 @@ def test_local_workers_run_without_the_statistical_profiler():
         found = client.run(lambda: __import__("dask").config.get(key))
         assert list(found.values()) == [WORKER_CONFIG[key]] == [False]
         assert client.scheduler.address.startswith("tcp://127.0.0.1:")
+        assert cluster.scheduler.transition_log.maxlen == 10
     finally:
         client.close()
         cluster.close()
