@@ -104,6 +104,9 @@ class SpatialArmDynamics:
 
     Args:
         robot: Any robot of the package (its ``model``'s pan and tilt).
+        model: The planar model to carry (default ``robot.model``): a copy
+            laid out as it is, e.g. with a payload or scaled links
+            (``dynamics.model_error``).
 
     Attributes:
         robot: The robot.
@@ -116,9 +119,9 @@ class SpatialArmDynamics:
             ``Robot.model`` is.
     """
 
-    def __init__(self, robot: Robot) -> None:
+    def __init__(self, robot: Robot, model: pin.Model | None = None) -> None:
         self.robot = robot
-        self.model = free_flyer_model(robot.model)
+        self.model = free_flyer_model(robot.model if model is None else model)
         self.data = self.model.createData()
         pan, tilt = self.model.joints[2], self.model.joints[3]
         self._arm_coordinates = _ARM_COORDINATES[(pan.nq, tilt.nq)]

@@ -17,6 +17,7 @@ from pathlib import Path
 from typing import Any
 
 from ..simulation import CSV_COLUMNS, Run
+from ..simulation.attitude_loop import ATTITUDE_COLUMNS
 from ..simulation.perceived_rows import PERCEPTION_COLUMNS
 from .folder import (
     check_output_folder,
@@ -33,13 +34,16 @@ def write_csv(run: Run, path: Path) -> None:
     """Write a run's sampled trajectory (header line, one row per sample).
 
     The columns are ``CSV_COLUMNS``, and ``PERCEPTION_COLUMNS`` after them
-    when the camera is on.
+    when the camera is on; on a rolling base (``[platform.attitude]``)
+    ``ATTITUDE_COLUMNS`` last (the line of sight is then that base's).
     """
     with path.open("w", newline="", encoding="utf-8") as handle:
         writer = csv.writer(handle)
         names = CSV_COLUMNS
         if run.perception is not None:
             names = (*CSV_COLUMNS, *PERCEPTION_COLUMNS)
+        if ATTITUDE_COLUMNS[0] in run.columns:
+            names = (*names, *ATTITUDE_COLUMNS)
         writer.writerow(names)
         columns = [run.columns[name] for name in names]
         for row in zip(*columns, strict=True):
@@ -82,7 +86,7 @@ def write_results(
         for view, writer in (views or {}).items():
             try:
                 writer(staging)
-            except Exception as exc:  # noqa: BLE001 - reported, the numbers kept
+            except Exception as exc:
                 failed[view] = f"{type(exc).__name__}: {exc}"
         if failed:
             document = {**document, "view_errors": failed}

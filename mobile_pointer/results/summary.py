@@ -67,6 +67,8 @@ class RunSummary:
             process before the run [s] (0: none, or loaded already).
         perception: The camera's and estimator's metrics (None, and no
             key in the JSON, without a camera: ``docs/perception.md``).
+        attitude: ``platform.attitude.kind`` on a rolling base (None, and
+            no entry in ``summary.json``: a level base).
     """
 
     gains: Joints[PDGains]
@@ -103,13 +105,18 @@ class RunSummary:
     method_reason: str
     cache_load_s: float
     perception: PerceptionSummary | None = None
+    attitude: str | None = None
 
     def to_json(self) -> dict[str, Any]:
-        """The entry as ``summary.json`` holds it (no ``perception``: no camera)."""
+        """The entry as ``summary.json`` holds it.
+
+        No ``perception`` without a camera, no ``attitude`` on a level base.
+        """
         return {
             f.name: to_json(getattr(self, f.name))
             for f in fields(self)
-            if f.name != "perception" or self.perception is not None
+            if f.name not in ("perception", "attitude")
+            or getattr(self, f.name) is not None
         }
 
 
@@ -154,8 +161,13 @@ def _per_joint(function: Any) -> Joints[Any]:
 
 
 def summarize(run: Run) -> RunSummary:
-    """The run's summary metrics, from its output samples."""
+    """The run's summary metrics, from its output samples.
+
+    On a rolling base ``attitude`` names the kind (the run's line of sight
+    is that base's).
+    """
     c = run.columns
+    kind = None if run.scenario is None else run.scenario.platform.attitude.kind
     after = c["t"] >= run.horizon
     gains = run.schedule.at(0.0)
 
@@ -232,6 +244,7 @@ def summarize(run: Run) -> RunSummary:
         method_reason=run.method_reason,
         cache_load_s=run.cache_load_s,
         perception=summarize_perception(run),
+        attitude=None if kind == "none" else kind,
     )
 
 

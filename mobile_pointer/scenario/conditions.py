@@ -18,9 +18,11 @@ from ..values import ARM_JOINTS
 
 __all__ = [
     "ACTUATOR_LIMITS",
+    "BASE_ROTATION_FEEDFORWARDS",
     "RATE_SOURCES",
     "ActuatorLimits",
     "ActuatorsConfig",
+    "BaseRotationFeedforward",
     "ControllerConfig",
     "DisturbanceConfig",
     "ModelErrorConfig",
@@ -35,6 +37,13 @@ ACTUATOR_LIMITS: tuple[ActuatorLimits, ...] = get_args(ActuatorLimits)
 
 
 _SCALE = Bound(0.1, 10.0)
+
+#: Values of ``controller.base_rotation_feedforward``: what the controller's
+#: feedforward knows of the base's attitude (``[platform.attitude]``).
+BaseRotationFeedforward = Literal["full", "none"]
+BASE_ROTATION_FEEDFORWARDS: tuple[BaseRotationFeedforward, ...] = get_args(
+    BaseRotationFeedforward
+)
 
 #: Values of ``sensors.rates``: a rate sensor, or the encoders' difference.
 RateSource = Literal["measured", "differentiated"]
@@ -64,6 +73,12 @@ class ControllerConfig:
     )
     latency: float = key(
         0.0, Real(Bound(0.0, 1.0, "s")), "measurement to applied torque [s]"
+    )
+    base_rotation_feedforward: BaseRotationFeedforward = key(
+        "full",
+        Choice(BASE_ROTATION_FEEDFORWARDS),
+        "with a platform.attitude: 'full' (the attitude's rates and "
+        "accelerations in the IK's rates and in h_M) or 'none' (its pose only)",
     )
 
 

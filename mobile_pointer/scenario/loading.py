@@ -7,7 +7,7 @@ valid range (made from the key's bound), before anything runs.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -56,7 +56,7 @@ def _motion_checks(scenario: Scenario) -> None:
 
     A CSV file's problem names the key, the file, the row and the column.
     """
-    checks = [
+    checks: list[tuple[str, str, Callable[[], object]]] = [
         ("target", scenario.target.kind, scenario.target_trajectory),
         ("platform", scenario.platform.kind, scenario.platform.wheel_speed_profile),
     ]
@@ -68,8 +68,11 @@ def _motion_checks(scenario: Scenario) -> None:
                 lambda: scenario.platform_trajectory(_ANY_WHEELS),
             )
         )
+    attitude = scenario.platform.attitude
+    if attitude.kind != "none":
+        checks.append(("platform.attitude", attitude.kind, scenario.platform_attitude))
     for section, kind, build in checks:
-        if kind == "csv" and not getattr(scenario, section).csv:
+        if kind == "csv" and not _section(scenario, section).csv:
             raise ScenarioError(
                 f"{section}.csv", "", f"a CSV file when {section}.kind = 'csv'"
             )
@@ -80,9 +83,18 @@ def _motion_checks(scenario: Scenario) -> None:
                 raise ScenarioError(
                     f"{section}.csv", exc.name, exc.valid, exc.detail
                 ) from None
-            raise ScenarioError(
-                f"{section}.{exc.name}", exc.value, exc.valid, exc.detail
-            ) from None
+            name = exc.name  # an attitude's names its full key already
+            if not name.startswith(f"{section}."):
+                name = f"{section}.{name}"
+            raise ScenarioError(name, exc.value, exc.valid, exc.detail) from None
+
+
+def _section(scenario: Scenario, dotted: str) -> Any:
+    """The section at a dotted name (``"platform.attitude"``)."""
+    config: Any = scenario
+    for part in dotted.split("."):
+        config = getattr(config, part)
+    return config
 
 
 def _kind_checks(scenario: Scenario) -> None:
@@ -92,8 +104,8 @@ def _kind_checks(scenario: Scenario) -> None:
     read by no one: the message names the kind that reads it. A key at its
     default is never refused (``examples/paper.toml`` lists them all).
     """
-    for section in ("target", "platform"):
-        config = getattr(scenario, section)
+    for section in ("target", "platform", "platform.attitude"):
+        config = _section(scenario, section)
         default = type(config)()
         read = config.KIND_KEYS[config.kind]
         for names in config.KIND_KEYS.values():
@@ -113,9 +125,49 @@ def _kind_checks(scenario: Scenario) -> None:
                 )
 
 
+#: What the loop does not take yet with a base attitude: ``(key, the value
+#: it must keep, why)``.
+_LEVEL_ONLY = (
+    ("disturbance.yaw_acceleration", 0.0, "a platform yaw disturbance"),
+    ("camera.rate", 0.0, "a camera (its pose is the planar one)"),
+    ("arm.controller_model", "pinocchio", "the analytic model (planar Eqs. 16-17)"),
+)
+
+
+def _attitude_checks(scenario: Scenario) -> None:
+    """Refuse what a base attitude does not combine with (naming both keys).
+
+    ``controller.base_rotation_feedforward`` is read only with an attitude.
+    """
+    kind = scenario.platform.attitude.kind
+    feedforward = scenario.controller.base_rotation_feedforward
+    if kind == "none":
+        if feedforward != "full":
+            raise ScenarioError(
+                "controller.base_rotation_feedforward",
+                feedforward,
+                "its default 'full' with platform.attitude.kind = 'none', "
+                "which does not read it",
+                "only a base attitude ('waves' or 'csv') does: set "
+                "platform.attitude.kind, or remove the key",
+            )
+        return
+    for name, level, what in _LEVEL_ONLY:
+        value = _section(scenario, name)
+        if value != level:
+            raise ScenarioError(
+                name,
+                value,
+                f"{level!r} with platform.attitude.kind = {kind!r}",
+                f"{what} is not simulated on a rolling base yet: set {name} "
+                f"= {level!r}, or platform.attitude.kind = 'none'",
+            )
+
+
 def _cross_checks(scenario: Scenario) -> None:
     """Checks that involve several keys."""
     _kind_checks(scenario)
+    _attitude_checks(scenario)
     check_conditions(
         scenario.controller,
         scenario.sensors,

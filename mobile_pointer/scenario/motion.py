@@ -8,22 +8,27 @@ paths are relative to the scenario file.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import ClassVar, Literal, get_args
 
 from ..keys import Bound, Choice, Real, Reals, Rows, Text, key
 from ..motion import (
     MAX_SIDE_SLIP,
+    MAX_TILT,
     MAX_TIME,
+    Attitude,
     ConstantVelocityTarget,
     Drive,
     FixedTarget,
     OrbitTarget,
+    RecordedAttitude,
     RecordedDrive,
     SpeedLimits,
     TargetTrajectory,
+    WaveAttitude,
     WaypointDrive,
     WaypointTarget,
     WheelDrive,
@@ -33,8 +38,11 @@ from ..motion import (
 )
 
 __all__ = [
+    "ATTITUDE_KINDS",
     "PLATFORM_KINDS",
     "TARGET_KINDS",
+    "AttitudeConfig",
+    "AttitudeKind",
     "PlatformConfig",
     "PlatformKind",
     "RobotConfig",
@@ -54,6 +62,14 @@ _WHEEL_SPEED = Bound(0.0, 1000.0, "rad/s", magnitude=True)
 _SPEED = Bound(0.0, 1000.0, "m/s", magnitude=True)
 _TIME = Bound(0.0, MAX_TIME, "s")
 _DEFAULT_PROFILE = default_wheel_speed_profile()
+#: Values of ``platform.attitude.kind``.
+AttitudeKind = Literal["none", "waves", "csv"]
+ATTITUDE_KINDS: tuple[AttitudeKind, ...] = get_args(AttitudeKind)
+# Roll and pitch amplitudes stay below the motion layer's MAX_TILT (open).
+_TILT = Bound(0.0, math.nextafter(MAX_TILT, 0.0), "rad")
+_PERIOD = Bound(1e-3, MAX_TIME, "s")
+_HEAVE = Bound(0.0, 100.0, "m")
+_HEIGHT = Bound(0.0, 1000.0, "m", magnitude=True)
 
 
 def _resolve(path: str, base: Path) -> Path:
@@ -142,6 +158,72 @@ class TargetConfig:
 
 
 @dataclass(frozen=True)
+class AttitudeConfig:
+    """``[platform.attitude]``: roll, pitch and heave riding on the route.
+
+    ``kind = "none"`` (the default) is the level base of the paper: the
+    loop is today's, bit for bit. ``"waves"``: each of roll, pitch and heave
+    a sinusoid ``A sin(2 pi t / T + phase)``; ``"csv"``: an IMU-style log
+    ``t,roll,pitch,heave``, smoothed as a recorded route is. Conventions
+    (Z-Y-X, the rotation centre, heave): ``docs/motion.md``.
+    """
+
+    #: The keys each kind reads (every other key of a kind is unused).
+    KIND_KEYS: ClassVar[Mapping[str, tuple[str, ...]]] = {
+        "none": (),
+        "waves": (
+            *(
+                f"{channel}_{name}"
+                for channel in ("roll", "pitch", "heave")
+                for name in ("amplitude", "period", "phase")
+            ),
+            "centre_height",
+        ),
+        "csv": ("csv", "centre_height"),
+    }
+
+    kind: AttitudeKind = key(
+        "none", Choice(ATTITUDE_KINDS), "the base's roll, pitch and heave"
+    )
+    roll_amplitude: float = key(0.0, Real(_TILT), "kind = waves: roll [rad]")
+    roll_period: float = key(1.0, Real(_PERIOD), "kind = waves: roll period [s]")
+    roll_phase: float = key(0.0, Real(_ANGLE), "kind = waves: at t = 0 [rad]")
+    pitch_amplitude: float = key(0.0, Real(_TILT), "kind = waves: pitch [rad]")
+    pitch_period: float = key(1.0, Real(_PERIOD), "kind = waves: pitch period [s]")
+    pitch_phase: float = key(0.0, Real(_ANGLE), "kind = waves: at t = 0 [rad]")
+    heave_amplitude: float = key(0.0, Real(_HEAVE), "kind = waves: heave [m]")
+    heave_period: float = key(1.0, Real(_PERIOD), "kind = waves: heave period [s]")
+    heave_phase: float = key(0.0, Real(_ANGLE), "kind = waves: at t = 0 [rad]")
+    centre_height: float = key(
+        0.0,
+        Real(_HEIGHT),
+        "height of the rotation centre above the level base origin [m]",
+    )
+    csv: str = key(
+        "", Text("a CSV file with columns t, roll, pitch, heave"), "kind = csv"
+    )
+
+    def attitude(self, base: Path) -> Attitude | None:
+        """The attitude (a CSV path relative to ``base``); None for ``"none"``."""
+        if self.kind == "waves":
+            return WaveAttitude(
+                self.roll_amplitude,
+                self.roll_period,
+                self.roll_phase,
+                self.pitch_amplitude,
+                self.pitch_period,
+                self.pitch_phase,
+                self.heave_amplitude,
+                self.heave_period,
+                self.heave_phase,
+                self.centre_height,
+            )
+        if self.kind == "csv":
+            return RecordedAttitude(_resolve(self.csv, base), self.centre_height)
+        return None
+
+
+@dataclass(frozen=True)
 class PlatformConfig:
     """``[platform]``: the prescribed motion."""
 
@@ -205,6 +287,7 @@ class PlatformConfig:
     max_side_slip: float = key(
         MAX_SIDE_SLIP, Real(Bound(1e-6, 10.0, "m/s")), "kind = csv: refused above"
     )
+    attitude: AttitudeConfig = field(default_factory=AttitudeConfig)
 
     def wheel_speed_profile(self) -> WheelSpeedProfile:
         """The platform's wheel-speed profile (kind = wheel_speeds)."""

@@ -20,7 +20,7 @@ from ..choices import GAIN_CHOICES, GainChoice
 from ..control import GAIN_SETS, GainSet
 from ..dynamics import DYNAMICS_METHODS, DynamicsMethod
 from ..keys import Bound, Choice, Flag, Real, Reals, key
-from ..motion import MAX_TIME, PlatformTrajectory, TargetTrajectory
+from ..motion import MAX_TIME, Attitude, PlatformTrajectory, TargetTrajectory
 from ..motion.tables import MAX_TABLE_BYTES
 from ..values import ARM_JOINTS
 from .conditions import (
@@ -30,7 +30,7 @@ from .conditions import (
     ModelErrorConfig,
     SensorsConfig,
 )
-from .motion import PlatformConfig, RobotConfig, TargetConfig
+from .motion import AttitudeConfig, PlatformConfig, RobotConfig, TargetConfig
 from .perception import CameraConfig, EstimatorConfig
 
 __all__ = [
@@ -247,6 +247,22 @@ class Scenario:
                 )
         return _trajectory(self.platform, radius, track, self.base_dir, stamp)
 
+    def platform_attitude(self) -> Attitude | None:
+        """The base's attitude (``[platform.attitude]``); None if level.
+
+        None for ``kind = "none"``: the loop is then the planar one, bit for
+        bit. A log is smoothed once per content of its file (its SHA-256).
+        """
+        config = self.platform.attitude
+        if config.kind == "none":
+            return None
+        stamp: str | None = None
+        if config.kind == "csv":
+            stamp = _file_stamp(config.csv, self.base_dir)
+            if stamp is None:  # the attitude names the file and the problem
+                return config.attitude(self.base_dir)
+        return _attitude(config, self.base_dir, stamp)
+
     def target_trajectory(self) -> TargetTrajectory:
         """The target's motion (from a file: once per content of the file)."""
         if self.target.kind != "csv":
@@ -283,6 +299,14 @@ def _target(
 ) -> TargetTrajectory:
     """The target's motion (``stamp``: its file's hash, a cache key)."""
     return target.trajectory(base)
+
+
+@functools.lru_cache(maxsize=64)
+def _attitude(
+    config: AttitudeConfig, base: Path, stamp: str | None = None
+) -> Attitude | None:
+    """The attitude (``stamp``: its log's hash, a cache key)."""
+    return config.attitude(base)
 
 
 @functools.lru_cache(maxsize=64)

@@ -10,18 +10,26 @@ takes these parts and one gain schedule and returns the sampled run.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 from typing import Protocol
 
 import numpy as np
 
 from ..control import ArmRange, GainSchedule
-from ..dynamics import ArmDynamics, PrescribedPlatformPlant
-from ..motion import PlatformTrajectory, TargetTrajectory
-from ..pointing import HeadPointingIK, Pointing, PointingIK
+from ..dynamics import ArmDynamics, PinocchioArmDynamics, PrescribedPlatformPlant
+from ..motion import Attitude, PlatformTrajectory, TargetTrajectory
+from ..pointing import HeadPointingIK, Pointing, PointingIK, SpatialPointingIK
 from ..robot import PaperRobot, Robot
 from ..scenario import Scenario
 from ..values import Joints
+from .attitude_loop import (
+    AttitudeArmModel,
+    AttitudePlant,
+    AttitudePointing,
+    BaseNow,
+    still_law,
+)
 from .closed_loop import Disturbance
 from .conditions import controller_model, plant_model, yaw_disturbance
 from .samples import Sampled
@@ -47,6 +55,10 @@ class LoopParts:
         torque_limits: ``(pan, tilt)`` effort limits [N m] at which the
             applied torque saturates, or None.
         disturbance: The plant's yaw disturbance, or None.
+        attitude: The base's motion at the loop's current time, shared by
+            the pointing, the controller's model and the plant, if
+            ``[platform.attitude]`` sets one (``attitude_loop``); None:
+            a level base, the planar loop.
     """
 
     robot: Robot
@@ -59,6 +71,7 @@ class LoopParts:
     limits: ArmRange
     torque_limits: Joints[float] | None
     disturbance: Disturbance | None
+    attitude: BaseNow | None = None
 
 
 def loop_parts(robot: Robot, scenario: Scenario) -> LoopParts:
@@ -71,7 +84,7 @@ def loop_parts(robot: Robot, scenario: Scenario) -> LoopParts:
     )
     pan, tilt = robot.arm_limits
     urdf = scenario.actuators.limits == "urdf"
-    return LoopParts(
+    parts = LoopParts(
         robot=robot,
         scenario=scenario,
         platform=scenario.platform_trajectory(robot),
@@ -84,6 +97,34 @@ def loop_parts(robot: Robot, scenario: Scenario) -> LoopParts:
         limits=ArmRange(pan.lower, pan.upper, tilt.lower, tilt.upper),
         torque_limits=Joints(pan.effort, tilt.effort) if urdf else None,
         disturbance=yaw_disturbance(scenario.disturbance),
+    )
+    attitude = scenario.platform_attitude()
+    if attitude is None:
+        return parts
+    return _on_attitude(parts, attitude)
+
+
+def _on_attitude(parts: LoopParts, attitude: Attitude) -> LoopParts:
+    """The parts on a rolling base (``attitude_loop``; checked by the scenario).
+
+    The scenario refuses the analytic controller model, the disturbance and
+    the camera with an attitude: the controller's model is Pinocchio's.
+    """
+    sc, robot = parts.scenario, parts.robot
+    controller = sc.controller
+    now = BaseNow(
+        attitude, controller.base_rotation_feedforward, still_law(controller.law)
+    )
+    planar = parts.pointing
+    assert isinstance(planar, PointingIK | HeadPointingIK)
+    model = parts.controller_dynamics
+    assert isinstance(model, PinocchioArmDynamics)
+    return dataclasses.replace(
+        parts,
+        pointing=AttitudePointing(SpatialPointingIK(planar), now),
+        plant=AttitudePlant(robot, parts.plant.model, now),
+        controller_dynamics=AttitudeArmModel(robot, model.model, now),
+        attitude=now,
     )
 
 

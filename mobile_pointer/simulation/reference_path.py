@@ -18,8 +18,14 @@ from typing import Any
 
 import numpy as np
 
-from ..control import DiscreteController, GainSchedule, controller_for_law
+from ..control import (
+    ArmController,
+    DiscreteController,
+    GainSchedule,
+    controller_for_law,
+)
 from ..errors import PointingSingularityError
+from .attitude_loop import AttitudeClosedLoop, AttitudePointing
 from .closed_loop import ClosedLoop
 from .conditions import Sensors
 from .hybrid import HybridPlant
@@ -50,14 +56,18 @@ class ReferencePath:
         """
         sc = parts.scenario
         law = controller_for_law(sc.controller.law, parts.controller_dynamics, schedule)
-        loop = ClosedLoop(
-            parts.platform,
-            parts.pointing,
-            law,
-            parts.plant,
-            parts.limits,
-            parts.torque_limits,
-            parts.disturbance,
+        loop = (
+            ClosedLoop(
+                parts.platform,
+                parts.pointing,
+                law,
+                parts.plant,
+                parts.limits,
+                parts.torque_limits,
+                parts.disturbance,
+            )
+            if parts.attitude is None
+            else _attitude_loop(parts, law)
         )
         duration = sc.simulation.duration
         x0 = [*sc.arm.initial_position, *sc.arm.initial_velocity]
@@ -133,6 +143,21 @@ class ReferencePath:
             segments.at_stop(times),
             hybrid.record(duration),
         )._replace(perception=log)
+
+
+def _attitude_loop(parts: LoopParts, law: ArmController) -> ClosedLoop:
+    """The loop on a rolling base (``attitude_loop``; no disturbance there)."""
+    assert parts.attitude is not None
+    assert isinstance(parts.pointing, AttitudePointing)
+    return AttitudeClosedLoop(
+        parts.attitude,
+        parts.platform,
+        parts.pointing,
+        law,
+        parts.plant,
+        parts.limits,
+        parts.torque_limits,
+    )
 
 
 def _sampled(

@@ -24,6 +24,7 @@ from ..robot import CONFIGURATION_NAMES, Robot
 from ..scenario import MAX_RHS_EVALUATIONS, Scenario, design_gains, robot_for
 from ..scenario.schema import SimulationConfig
 from ..values import ARM_JOINTS, Joints
+from .attitude_loop import ATTITUDE_COLUMNS, attitude_columns
 from .methods import Choice, Integrators, integration_path, with_method
 from .parts import loop_parts
 from .perceived_rows import PERCEPTION_COLUMNS, perception_columns
@@ -198,6 +199,10 @@ class PointingSimulation:
         if sampled.perception is not None:
             columns.update(perception_columns(sampled.perception, self.robot, columns))
             names = (*CSV_COLUMNS, *PERCEPTION_COLUMNS)
+        if self.parts.attitude is not None:  # the line of sight on the rolling base
+            attitude = self.parts.attitude.attitude
+            columns.update(attitude_columns(self.robot, attitude, columns))
+            names = (*names, *ATTITUDE_COLUMNS)
         platform, target = self.parts.platform, self.parts.target
 
         def configuration(t: float) -> np.ndarray:

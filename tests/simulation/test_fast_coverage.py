@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import copy
 import dataclasses
+from pathlib import Path
 from typing import Any
 
 import pytest
@@ -40,6 +41,21 @@ ROUTE = {"platform": {"kind": "waypoints", "waypoints": [[0, 0], [3, 1], [4, 4]]
 RECORD = "t,x,y,heading\n" + "".join(
     f"{k * 0.1:.1f},{k * 0.05:.3f},0.0,0.0\n" for k in range(30)
 )
+#: A gentle sea: roll, pitch and heave on the level route (a rolling base).
+WAVES = {
+    "platform": {
+        "attitude": {
+            "kind": "waves",
+            "roll_amplitude": 0.05,
+            "roll_period": 4.0,
+            "pitch_amplitude": 0.02,
+            "pitch_period": 3.0,
+            "heave_amplitude": 0.1,
+            "heave_period": 5.0,
+        }
+    }
+}
+ATTITUDE_LOG = str(Path(__file__).resolve().parents[1] / "support" / "attitude.csv")
 PAYLOAD = {"model_error": {"payload_mass": 1.5}}
 #: The plant without joint stops (the payload's tilt then sags past its stop).
 NO_STOPS = {"arm": {"joint_stops": False}}
@@ -110,6 +126,29 @@ VALUES: dict[str, list[tuple[Any, dict[str, Any]]]] = {
     "platform.max_side_slip": [
         (0.04, {"platform": {"kind": "csv", "csv": "route.csv"}})
     ],
+    "platform.attitude.kind": [
+        ("waves", WAVES),
+        ("csv", {"platform": {"attitude": {"csv": ATTITUDE_LOG}}}),
+    ],
+    **{
+        f"platform.attitude.{name}": [(value, WAVES)]
+        for name, value in (
+            ("roll_amplitude", 0.08),
+            ("roll_period", 5.0),
+            ("roll_phase", 0.4),
+            ("pitch_amplitude", 0.03),
+            ("pitch_period", 2.5),
+            ("pitch_phase", 0.2),
+            ("heave_amplitude", 0.2),
+            ("heave_period", 4.0),
+            ("heave_phase", 0.3),
+            ("centre_height", -1.5),
+        )
+    },
+    "platform.attitude.csv": [
+        (ATTITUDE_LOG, {"platform": {"attitude": {"kind": "csv"}}})
+    ],
+    "controller.base_rotation_feedforward": [("none", WAVES)],
     "arm.initial_position": [([0.3, 0.1], {})],
     "arm.initial_velocity": [([0.2, -0.1], {})],
     "arm.joint_stops": [(False, {})],

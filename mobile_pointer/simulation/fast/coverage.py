@@ -61,6 +61,14 @@ def _constant_gains(parts: LoopParts, schedule: GainSchedule) -> str | None:
     return "finite-horizon gains (riccati_finite) with no controller.rate"
 
 
+def _level(parts: LoopParts, schedule: GainSchedule) -> str | None:
+    """The compiled loop's base is level: no ``[platform.attitude]`` yet."""
+    kind = parts.scenario.platform.attitude.kind
+    if kind == "none":
+        return None
+    return f"platform.attitude.kind = {kind!r} (a rolling base: RK45 runs it)"
+
+
 def _keys(*names: str, check: Check = covered) -> dict[str, Check]:
     return dict.fromkeys(names, check)
 
@@ -92,6 +100,18 @@ COVERAGE: dict[str, Check] = {
         "platform.lateral_acceleration_limit",
         "platform.csv",
         "platform.max_side_slip",
+    ),
+    **_keys(
+        "platform.attitude.kind",
+        *(
+            f"platform.attitude.{channel}_{name}"
+            for channel in ("roll", "pitch", "heave")
+            for name in ("amplitude", "period", "phase")
+        ),
+        "platform.attitude.centre_height",
+        "platform.attitude.csv",
+        "controller.base_rotation_feedforward",
+        check=_level,
     ),
     **_keys("arm.initial_position", "arm.initial_velocity"),
     # Stops are checked after the run (``path.FastPath``): a run in which a
