@@ -80,6 +80,9 @@ class Run:
             none: loaded already, or not needed).
         perception: What the camera and the estimator did (None: no
             camera); ``columns`` then also holds ``PERCEPTION_COLUMNS``.
+        base_pose: ``t -> `` the base's world-from-base transform (4x4) on a
+            rolling base (``[platform.attitude]``; for the views); None on a
+            level base, whose pose ``configuration`` gives.
     """
 
     name: GainSet
@@ -105,6 +108,9 @@ class Run:
     method_reason: str = "simulation.method"
     cache_load_s: float = 0.0
     perception: PerceptionLog | None = field(default=None, repr=False, compare=False)
+    base_pose: Callable[[float], np.ndarray] | None = field(
+        default=None, repr=False, compare=False
+    )
 
     @property
     def controller_rate(self) -> float:

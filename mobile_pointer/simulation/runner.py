@@ -14,11 +14,13 @@ into one of those (:mod:`~mobile_pointer.simulation.methods`).
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
 import numpy as np
 
 from ..control import GAIN_SETS, GainSchedule, GainSet
 from ..errors import InvalidInputError, PointingSingularityError, ScenarioError
+from ..motion import spatial_motion
 from ..pointing import line_of_sight_error
 from ..robot import CONFIGURATION_NAMES, Robot
 from ..scenario import MAX_RHS_EVALUATIONS, Scenario, design_gains, robot_for
@@ -210,6 +212,21 @@ class PointingSimulation:
             pan, tilt, _, _ = dense(t)
             return np.array([p.x, p.y, p.heading, pan, tilt])
 
+        base_pose: Callable[[float], np.ndarray] | None = None
+        now = self.parts.attitude
+        if now is not None:  # the rolling base's pose, for the views
+
+            def rolling_pose(t: float) -> np.ndarray:
+                motion = spatial_motion(
+                    platform.state(t), now.attitude.at(t), now.centre_height
+                )
+                pose = np.eye(4)
+                pose[:3, :3] = motion.rotation
+                pose[:3, 3] = motion.position
+                return pose
+
+            base_pose = rolling_pose
+
         return Run(
             name=name,
             schedule=schedule,
@@ -242,6 +259,7 @@ class PointingSimulation:
             method_reason=choice.reason,
             cache_load_s=load_s,
             perception=sampled.perception,
+            base_pose=base_pose,
         )
 
 

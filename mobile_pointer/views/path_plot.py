@@ -2,6 +2,10 @@
 
 Also the target panel of ``states.png``: the target's x, y, z against time.
 Both read the run's CSV columns (``target_x``, ``target_y``, ``target_z``).
+On a rolling base (``[platform.attitude]``: the ``roll``, ``pitch`` and
+``heave`` columns) ``path.png`` gains a panel below the path, labelled
+``"attitude"``: roll and pitch [deg] and, on its right axis (labelled
+``"heave"``), heave [m] against time, one legend for the three.
 """
 
 from __future__ import annotations
@@ -13,7 +17,7 @@ import numpy as np
 from ..simulation import Run
 from .plot_style import figure_note
 
-__all__ = ["SMALL", "draw_path", "target_moves", "target_panel"]
+__all__ = ["SMALL", "attitude_panel", "draw_path", "target_moves", "target_panel"]
 
 #: A platform path smaller than this share of the axes gets a magnified inset.
 SMALL = 0.08
@@ -42,8 +46,13 @@ def draw_path(run: Run, target: tuple[float, ...]) -> Any:
     from matplotlib.figure import Figure
 
     c = run.columns
-    fig = Figure(figsize=(6.0, 5.0))
-    ax = fig.subplots()
+    rolling = "roll" in c
+    if rolling:  # the path above, the base's attitude below
+        fig = Figure(figsize=(6.0, 7.0))
+        ax, below = fig.subplots(2, 1, height_ratios=(5.0, 2.0))
+    else:
+        fig = Figure(figsize=(6.0, 5.0))
+        ax = fig.subplots()
     ax.plot(c["x"], c["y"], color="0.2", lw=1.8, label="platform reference point")
     ax.plot(c["x"][0], c["y"][0], "o", color="tab:green", label="start")
     ax.plot(c["x"][-1], c["y"][-1], "s", color="tab:red", label="end")
@@ -95,8 +104,39 @@ def draw_path(run: Run, target: tuple[float, ...]) -> Any:
     ax.set_aspect("equal", adjustable="datalim")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8, loc="best")
+    if rolling:
+        attitude_panel(below, run)
     fig.tight_layout()
     return fig
+
+
+def attitude_panel(ax: Any, run: Run) -> None:
+    """The base's roll and pitch [deg] and heave [m, right axis] against t."""
+    c = run.columns
+    ax.set_label("attitude")
+    ax.plot(c["t"], np.degrees(c["roll"]), color="tab:blue", lw=1.5, label="roll")
+    ax.plot(
+        c["t"], np.degrees(c["pitch"]), color="tab:red", ls="--", lw=1.5, label="pitch"
+    )
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("roll, pitch [deg]")
+    ax.grid(alpha=0.3)
+    right = ax.twinx()
+    right.set_label("heave")
+    right.plot(c["t"], c["heave"], color="tab:green", ls=":", lw=1.8, label="heave")
+    right.set_ylabel("heave [m]")
+    ax.set_title("Base attitude", fontsize=9, loc="left")
+    handles = [*ax.get_lines(), *right.get_lines()]
+    ax.legend(  # above the axes, clear of the curves (they fill the panel)
+        handles,
+        [h.get_label() for h in handles],
+        fontsize=8,
+        ncols=3,
+        loc="lower right",
+        bbox_to_anchor=(1.0, 1.0),
+        frameon=False,
+        borderaxespad=0.1,
+    )
 
 
 def _magnify(fig: Any, ax: Any, c: dict[str, np.ndarray]) -> None:

@@ -40,6 +40,11 @@ their URDF colours), so the picture is the model. Node names are stable
                                           scale 1e-6 while the target is lost
 ========================================  =====================================
 
+On a rolling base (``[platform.attitude]``: ``Run.base_pose``) the robot's
+nodes, the rays and the pivot are carried by the base's pose: the forward
+kinematics run with the base at the origin (the arm's joints as on a level
+base) and the result is moved by the world-from-base transform at that time.
+
 Poses are world poses relative to the ``mobile_pointer`` node. meshcat
 0.3.2's camera always looks at the viewer's origin, so that node is shifted
 (animated) to put the point the camera looks at there, and the camera
@@ -131,6 +136,9 @@ class PointingScene:
         self.target_radius = float(np.clip(self.farthest / 140.0, 0.1, 1.0))
         #: The camera's frustum and the estimate (``for_run``, camera on).
         self.overlay: PerceptionOverlay | None = None
+        #: ``t ->`` the base's world-from-base transform on a rolling base
+        #: (``for_run``: ``Run.base_pose``); None: the base is level.
+        self.base_pose: Callable[[float], np.ndarray] | None = None
 
     @classmethod
     def for_run(cls, robot: Robot, target: Target, run: Run) -> PointingScene:
@@ -150,6 +158,7 @@ class PointingScene:
                 points = np.array([run.target(float(t)) for t in c["t"]])
             scene = cls(robot, run.target, path, points)
         scene.overlay = PerceptionOverlay.for_run(robot, run, scene.target_radius)
+        scene.base_pose = run.base_pose
         return scene
 
     def visuals(self) -> list[tuple[str, mg.Geometry, np.ndarray, Sequence[float]]]:
@@ -204,23 +213,22 @@ class PointingScene:
         Scaled nodes (the lines that end at the target) carry their scale in
         the columns of the rotation part.
         """
-        pin.forwardKinematics(
-            self.model, self.data, self.robot.to_pinocchio(q, self._q)
-        )
+        base = self._kinematics(q, t)
         out = {
-            f"{ROOT}/robot/{link}": self.data.oMi[jid].homogeneous.copy()
+            f"{ROOT}/robot/{link}": _carried(base, self.data.oMi[jid].homogeneous)
             for link, jid in self._joint_ids.items()
         }
         target = np.asarray(self.target_at(t), dtype=float)
-        pivot = self.data.oMi[self._pan_id].translation
+        pivot = _carried(base, self.data.oMi[self._pan_id].homogeneous)[:3, 3]
         out[TO_TARGET] = _look_along(pivot, target - pivot)
         if self.scaled_line:
             out[TO_TARGET][:3, 0] *= np.linalg.norm(target - pivot)
         if not self.paper:
             frame = pin.updateFramePlacement(self.model, self.data, self._frame_id)
-            axis = frame.rotation @ self.robot.pointing_axis
-            pose = _look_along(frame.translation, axis)
-            pose[:3, 0] *= np.linalg.norm(target - frame.translation)
+            placed = _carried(base, frame.homogeneous)
+            axis = placed[:3, :3] @ self.robot.pointing_axis
+            pose = _look_along(placed[:3, 3], axis)
+            pose[:3, 0] *= np.linalg.norm(target - placed[:3, 3])
             out[CAMERA_RAY] = pose
         if self.moving:
             out[TARGET_NODE] = translation(*target)
@@ -249,13 +257,29 @@ class PointingScene:
         """
         anchors = np.empty((len(times), 3, 3))
         for k, (q, t) in enumerate(zip(qs, times, strict=True)):
+            base = self._kinematics(q, float(t))
+            anchors[k, 0] = _carried(base, self.data.oMi[_HEADING].homogeneous)[:3, 3]
+            anchors[k, 1] = _carried(base, self.data.oMi[_TILT].homogeneous)[:3, 3]
+            anchors[k, 2] = self.target_at(float(t))
+        return follow(anchors[:, 0], anchors[:, 1], anchors[:, 2], smooth)
+
+    def _kinematics(self, q: np.ndarray, t: float) -> np.ndarray | None:
+        """Forward kinematics at q; the base's pose to carry them by, if any.
+
+        Level base: the FK at q itself (world poses), None returned. Rolling
+        base: the FK with the base at the origin (x = y = heading = 0, the
+        arm at q's pan and tilt) and ``base_pose(t)`` to move them by.
+        """
+        if self.base_pose is None:
             pin.forwardKinematics(
                 self.model, self.data, self.robot.to_pinocchio(q, self._q)
             )
-            anchors[k, 0] = self.data.oMi[_HEADING].translation
-            anchors[k, 1] = self.data.oMi[_TILT].translation
-            anchors[k, 2] = self.target_at(float(t))
-        return follow(anchors[:, 0], anchors[:, 1], anchors[:, 2], smooth)
+            return None
+        local = np.array([0.0, 0.0, 0.0, q[3], q[4]])
+        pin.forwardKinematics(
+            self.model, self.data, self.robot.to_pinocchio(local, self._q)
+        )
+        return np.asarray(self.base_pose(t), dtype=float)
 
     def _set_far(
         self,
@@ -317,6 +341,11 @@ def _farthest(points: np.ndarray, path_xy: np.ndarray) -> float:
         gaps = points - [corner[0], corner[1], 0.0]
         farthest = max(farthest, float(np.sqrt(np.max(np.sum(gaps * gaps, axis=1)))))
     return farthest
+
+
+def _carried(base: np.ndarray | None, placement: np.ndarray) -> np.ndarray:
+    """A placement of the FK in the world: as it is (None), or moved by base."""
+    return placement.copy() if base is None else base @ placement
 
 
 def _polyline(points: np.ndarray, color: int) -> mg.Line:
