@@ -19,6 +19,7 @@ from ..values import ARM_JOINTS
 __all__ = [
     "ACTUATOR_LIMITS",
     "BASE_ROTATION_FEEDFORWARDS",
+    "IMU_KEYS",
     "RATE_SOURCES",
     "ActuatorLimits",
     "ActuatorsConfig",
@@ -48,6 +49,10 @@ BASE_ROTATION_FEEDFORWARDS: tuple[BaseRotationFeedforward, ...] = get_args(
 #: Values of ``sensors.rates``: a rate sensor, or the encoders' difference.
 RateSource = Literal["measured", "differentiated"]
 RATE_SOURCES: tuple[RateSource, ...] = get_args(RateSource)
+
+#: The ``[sensors]`` keys of the base's IMU: read only with a
+#: ``[platform.attitude]``, at the controller's ticks.
+IMU_KEYS: tuple[str, ...] = ("attitude_noise", "heave_noise", "gyro_noise", "imu_rate")
 
 
 @dataclass(frozen=True)
@@ -107,6 +112,24 @@ class SensorsConfig:
         Real(Bound(0.01, 100_000.0, "Hz")),
         "cutoff of the differentiated rates' first-order low-pass [Hz]",
     )
+    attitude_noise: float = key(
+        0.0,
+        Real(Bound(0.0, 1.0, "rad")),
+        "IMU: std of the measured base roll and pitch [rad] (platform.attitude)",
+    )
+    heave_noise: float = key(
+        0.0, Real(Bound(0.0, 10.0, "m")), "IMU: std of the measured heave [m]"
+    )
+    gyro_noise: float = key(
+        0.0,
+        Real(Bound(0.0, 10.0, "rad/s")),
+        "IMU: std of the measured roll and pitch rates [rad/s]",
+    )
+    imu_rate: float = key(
+        0.0,
+        Real(Bound(1.0, 100_000.0, "Hz", zero=True)),
+        "IMU sample rate [Hz], held between samples; 0 = read at every tick",
+    )
 
 
 @dataclass(frozen=True)
@@ -159,6 +182,7 @@ def check_conditions(
             ("sensors.angle_noise", sensors.angle_noise),
             ("sensors.rate_noise", sensors.rate_noise),
             ("sensors.platform_noise", sensors.platform_noise),
+            *((f"sensors.{name}", getattr(sensors, name)) for name in IMU_KEYS),
         ):
             if value != 0:
                 raise ScenarioError(

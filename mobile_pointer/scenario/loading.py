@@ -16,7 +16,7 @@ from ..errors import InvalidInputError, ScenarioError, ScenarioFileError
 from ..files import read_toml
 from ..keys import resolve_section
 from ..values import ARM_JOINTS
-from .conditions import check_conditions
+from .conditions import IMU_KEYS, check_conditions
 from .perception import check_perception
 from .schema import MAX_FRAMES, MAX_SAMPLES, Scenario
 
@@ -137,7 +137,8 @@ _LEVEL_ONLY = (
 def _attitude_checks(scenario: Scenario) -> None:
     """Refuse what a base attitude does not combine with (naming both keys).
 
-    ``controller.base_rotation_feedforward`` is read only with an attitude.
+    ``controller.base_rotation_feedforward`` and the IMU's ``[sensors]`` keys
+    are read only with an attitude.
     """
     kind = scenario.platform.attitude.kind
     feedforward = scenario.controller.base_rotation_feedforward
@@ -151,6 +152,17 @@ def _attitude_checks(scenario: Scenario) -> None:
                 "only a base attitude ('waves' or 'csv') does: set "
                 "platform.attitude.kind, or remove the key",
             )
+        for name in IMU_KEYS:
+            value = getattr(scenario.sensors, name)
+            if value != 0.0:
+                raise ScenarioError(
+                    f"sensors.{name}",
+                    value,
+                    "0 with platform.attitude.kind = 'none', which has no "
+                    "attitude to sense",
+                    "only a base attitude ('waves' or 'csv') is measured by "
+                    "the IMU: set platform.attitude.kind, or remove the key",
+                )
         return
     for name, level, what in _LEVEL_ONLY:
         value = _section(scenario, name)

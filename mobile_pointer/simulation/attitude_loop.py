@@ -9,11 +9,14 @@ scenario holds the base at the loop's current time: the IK sets it (it is
 asked first at every instant, the loop's or a tick's), the model and the
 plant read it, :class:`AttitudeClosedLoop` sets it between ticks.
 ``controller.base_rotation_feedforward`` and what each law's model sees:
-``docs/motion.md``. ``kind = "none"`` builds none of this.
+``docs/motion.md``. ``kind = "none"`` builds none of this. With the IMU keys
+of ``[sensors]`` set, the controller's attitude is :class:`AttitudeImu`'s
+measurement (the plant's stays true).
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 
 import numpy as np
@@ -37,18 +40,21 @@ from ..motion import (
 from ..motion.attitude import LEVEL
 from ..pointing import PointingReference, SpatialPointingIK
 from ..robot import Robot
-from ..scenario.conditions import BaseRotationFeedforward
+from ..scenario.conditions import IMU_KEYS, BaseRotationFeedforward, SensorsConfig
 from ..values import Joints
 from .closed_loop import ClosedLoop
+from .samples import HeldCommand, LoopSample
 
 __all__ = [
     "ATTITUDE_COLUMNS",
     "AttitudeArmModel",
     "AttitudeClosedLoop",
+    "AttitudeImu",
     "AttitudePlant",
     "AttitudePointing",
     "BaseNow",
     "attitude_columns",
+    "attitude_imu",
     "pose_only",
 ]
 
@@ -61,6 +67,99 @@ def pose_only(attitude: AttitudeState) -> AttitudeState:
     return LEVEL._replace(
         roll=attitude.roll, pitch=attitude.pitch, heave=attitude.heave
     )
+
+
+#: The IMU's noise stream: ``default_rng([sensors.seed, IMU_STREAM])``, apart
+#: from the encoders' ``default_rng(sensors.seed)`` (not the same normals).
+IMU_STREAM = 26
+
+
+class AttitudeImu:
+    """The base's IMU: the attitude the controller reads, sampled and noisy.
+
+    Sample k is taken at ``t_k = k / rate`` (``sensors.imu_rate``; 0: at
+    the controller's ticks, ``controller.rate``) and held until the next:
+    the controller at time t reads the last sample at or before t. Each
+    sample adds white noise, five normals drawn in a fixed order (roll,
+    pitch, heave, roll rate, pitch rate) from one generator seeded once,
+    sample by sample in index order whatever the order of the reads: the
+    same seed gives the same run bit for bit. Noise: ``attitude_noise`` on
+    roll and pitch, ``heave_noise`` on heave, ``gyro_noise`` on the roll
+    and pitch rates. The heave rate and the three accelerations (which an
+    IMU does not give directly) are the attitude's at the sample time,
+    exact, held with it.
+
+    Args:
+        attitude: The true attitude.
+        config: ``[sensors]``.
+        rate: The sample rate [Hz] (> 0).
+
+    Attributes:
+        samples: Every sample taken: index -> ``(t_k, measured)``.
+    """
+
+    def __init__(self, attitude: Attitude, config: SensorsConfig, rate: float) -> None:
+        self.attitude = attitude
+        self.rate = rate
+        self.sigma = np.array(
+            [
+                config.attitude_noise,
+                config.attitude_noise,
+                config.heave_noise,
+                config.gyro_noise,
+                config.gyro_noise,
+            ]
+        )
+        self.rng = np.random.default_rng([config.seed, IMU_STREAM])
+        self._draws = np.zeros((0, 5))
+        self.samples: dict[int, tuple[float, AttitudeState]] = {}
+
+    def index(self, t: float) -> int:
+        """The sample held at time t [s] (the last at or before it)."""
+        return max(math.floor(t * self.rate + 1e-9), 0)
+
+    def _noise(self, k: int) -> np.ndarray:
+        """Sample k's noise (drawn in index order, 1024 samples at a time)."""
+        draws = self._draws
+        while k >= len(draws):
+            draws = np.vstack([draws, self.rng.standard_normal((1024, 5))])
+        self._draws = draws
+        return draws[k] * self.sigma
+
+    def at(self, t: float) -> AttitudeState:
+        """The measured attitude the controller holds at time t [s]."""
+        k = self.index(t)
+        sample = self.samples.get(k)
+        if sample is None:
+            time = k / self.rate
+            true = self.attitude.at(time)
+            n = self._noise(k)
+            measured = true._replace(
+                roll=true.roll + n[0],
+                pitch=true.pitch + n[1],
+                heave=true.heave + n[2],
+                roll_rate=true.roll_rate + n[3],
+                pitch_rate=true.pitch_rate + n[4],
+            )
+            sample = self.samples[k] = (time, measured)
+        return sample[1]
+
+
+def attitude_imu(
+    attitude: Attitude, config: SensorsConfig, controller_rate: float
+) -> AttitudeImu | None:
+    """The IMU of ``[sensors]``, or None with its keys at their defaults.
+
+    None: the controller knows the attitude exactly (the loop is then
+    today's, bit for bit). The scenario refuses the IMU keys without a
+    ``controller.rate`` (as the other sensor keys: they act at the ticks).
+    """
+    if all(getattr(config, name) == 0.0 for name in IMU_KEYS):
+        return None
+    rate = config.imu_rate or controller_rate
+    if rate <= 0.0:
+        raise ValueError("the IMU needs sensors.imu_rate or controller.rate > 0")
+    return AttitudeImu(attitude, config, rate)
 
 
 class BaseNow:
@@ -88,9 +187,15 @@ class BaseNow:
     """
 
     def __init__(
-        self, attitude: Attitude, feedforward: BaseRotationFeedforward, still: bool
+        self,
+        attitude: Attitude,
+        feedforward: BaseRotationFeedforward,
+        still: bool,
+        imu: AttitudeImu | None = None,
     ) -> None:
         self.attitude = attitude
+        self.imu = imu
+        self.sensing = True
         self.centre_height = attitude.centre_height
         self.full = feedforward == "full"
         self.still = still
@@ -111,11 +216,16 @@ class BaseNow:
         """
         attitude = self.attitude.at(platform.time)
         true = spatial_motion(platform, attitude, self.centre_height)
-        known = (
-            true
-            if self.full
-            else spatial_motion(platform, pose_only(attitude), self.centre_height)
-        )
+        if self.imu is not None and self.sensing:
+            seen = self.imu.at(platform.time)
+            seen = seen if self.full else pose_only(seen)
+            known = spatial_motion(platform, seen, self.centre_height)
+        else:
+            known = (
+                true
+                if self.full
+                else spatial_motion(platform, pose_only(attitude), self.centre_height)
+            )
         self.true, self.known = true, known
         if self.still:
             self.model = known._replace(
@@ -248,6 +358,16 @@ class AttitudeClosedLoop(ClosedLoop):
     ) -> None:
         super().__init__(platform, pointing, controller, plant, limits, torque_limits)
         self.now = now
+
+    def sample(
+        self, t: float, state: np.ndarray, held: HeldCommand | None = None
+    ) -> LoopSample[float]:
+        """The row at time t, its reference on the true base (no IMU)."""
+        sensing, self.now.sensing = self.now.sensing, False
+        try:
+            return super().sample(t, state, held)
+        finally:
+            self.now.sensing = sensing
 
     def plant_rhs(
         self, t: float, state: np.ndarray, torque: tuple[float, float]

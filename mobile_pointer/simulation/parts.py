@@ -28,6 +28,7 @@ from .attitude_loop import (
     AttitudePlant,
     AttitudePointing,
     BaseNow,
+    attitude_imu,
     still_law,
 )
 from .closed_loop import Disturbance
@@ -113,7 +114,10 @@ def _on_attitude(parts: LoopParts, attitude: Attitude) -> LoopParts:
     sc, robot = parts.scenario, parts.robot
     controller = sc.controller
     now = BaseNow(
-        attitude, controller.base_rotation_feedforward, still_law(controller.law)
+        attitude,
+        controller.base_rotation_feedforward,
+        still_law(controller.law),
+        attitude_imu(attitude, sc.sensors, controller.rate),
     )
     planar = parts.pointing
     assert isinstance(planar, PointingIK | HeadPointingIK)

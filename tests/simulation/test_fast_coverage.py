@@ -148,6 +148,15 @@ VALUES: dict[str, list[tuple[Any, dict[str, Any]]]] = {
     "platform.attitude.csv": [
         (ATTITUDE_LOG, {"platform": {"attitude": {"kind": "csv"}}})
     ],
+    **{
+        f"sensors.{name}": [(value, {**WAVES, **RATE})]
+        for name, value in (
+            ("attitude_noise", 1e-3),
+            ("heave_noise", 0.01),
+            ("gyro_noise", 1e-3),
+            ("imu_rate", 50.0),
+        )
+    },
     "controller.base_rotation_feedforward": [("none", WAVES)],
     "arm.initial_position": [([0.3, 0.1], {})],
     "arm.initial_velocity": [([0.2, -0.1], {})],

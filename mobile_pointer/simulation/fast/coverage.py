@@ -16,6 +16,7 @@ from ...control import GainSchedule
 from ...dynamics import PinocchioArmDynamics
 from ...keys import leaf_keys
 from ...scenario import Scenario
+from ...scenario.conditions import IMU_KEYS
 from ..parts import LoopParts
 
 __all__ = ["COVERAGE", "Check", "uncovered"]
@@ -111,6 +112,9 @@ COVERAGE: dict[str, Check] = {
         "platform.attitude.centre_height",
         "platform.attitude.csv",
         "controller.base_rotation_feedforward",
+        # The base's IMU is read only with an attitude (the scenario refuses
+        # it on a level base): the compiled loop refuses it with the attitude.
+        *(f"sensors.{name}" for name in IMU_KEYS),
         check=_level,
     ),
     **_keys("arm.initial_position", "arm.initial_velocity"),
