@@ -35,6 +35,7 @@ nav:
       - Motion: motion.md
       - Robustness: robustness.md
       - Perception: perception.md
+      - Stabilisation: stabilisation.md
       - Sweeps: sweeps.md
   - The paper:
       - Derivations: derivations.md
