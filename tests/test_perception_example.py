@@ -4,11 +4,9 @@ from __future__ import annotations
 
 import json
 import re
-import subprocess
-import sys
-from pathlib import Path
 
-SCRIPT = Path(__file__).resolve().parents[1] / "examples" / "perception.py"
+from support.scripts import quick_tables
+
 COLUMNS = (
     "case",
     "estimator",
@@ -30,14 +28,7 @@ COLUMNS = (
 
 
 def test_perception_studies_quick(tmp_path):
-    result = subprocess.run(
-        [sys.executable, str(SCRIPT), "--quick", "--out", str(tmp_path)],
-        capture_output=True,
-        text=True,
-        timeout=120,
-    )
-    assert result.returncode == 0, result.stderr
-    lines = [line for line in result.stdout.splitlines() if line.startswith("|")]
+    lines, stdout = quick_tables("perception.py", tmp_path)
     header = [cell.strip() for cell in lines[0].strip("|").split("|")]
     assert tuple(header) == COLUMNS
     rows = [[cell.strip() for cell in line.strip("|").split("|")] for line in lines[2:]]
@@ -52,4 +43,4 @@ def test_perception_studies_quick(tmp_path):
         assert run["px max after t_f"] < 10.0
     assert runs[0]["lost [s]"] == 0.0  # the oracle never loses it
     assert runs[0]["est. pos. rms [m]"] == 0.0
-    assert re.search(r"^3 runs in \d+ s", result.stdout.split("\n\n")[-1], re.M)
+    assert re.search(r"^3 runs in \d+ s", stdout.split("\n\n")[-1], re.M)

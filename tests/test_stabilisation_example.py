@@ -12,28 +12,18 @@ from __future__ import annotations
 
 import json
 import re
-import subprocess
-import sys
-from pathlib import Path
 
 import pytest
+from support.scripts import quick_tables
 
 from mobile_pointer.robot import load_robot
 
-SCRIPT = Path(__file__).resolve().parents[1] / "examples" / "stabilisation.py"
 E_MAX = 0.005  # the paper's e_max [rad], the doc's tolerance
 
 
 @pytest.mark.slow
 def test_stabilisation_quick(tmp_path):
-    result = subprocess.run(
-        [sys.executable, str(SCRIPT), "--quick", "--out", str(tmp_path)],
-        capture_output=True,
-        text=True,
-        timeout=120,
-    )
-    assert result.returncode == 0, result.stderr
-    lines = [line for line in result.stdout.splitlines() if line.startswith("|")]
+    lines, stdout = quick_tables("stabilisation.py", tmp_path)
     header = [cell.strip() for cell in lines[0].strip("|").split("|")]
     assert header[:5] == [
         "target",
@@ -65,4 +55,4 @@ def test_stabilisation_quick(tmp_path):
         assert run["peak_tau_pan"] < limits.pan.effort
         assert run["peak_tau_tilt"] < limits.tilt.effort
         assert run["method"] == "RK45"  # a rolling base runs on the reference path
-    assert re.search(r"^studies in \d+ s", result.stdout, re.M)
+    assert re.search(r"^studies in \d+ s", stdout, re.M)

@@ -12,8 +12,9 @@ recorded route: ``motion.recorded_attitude``). Conventions:
 
 from __future__ import annotations
 
+import itertools
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from typing import Any, NamedTuple, Protocol
 
 import numpy as np
@@ -71,6 +72,16 @@ class AttitudeState(NamedTuple):
     roll_acc: float
     pitch_acc: float
     heave_acc: float
+
+    @classmethod
+    def of_channels(
+        cls,
+        roll: Sequence[float],
+        pitch: Sequence[float],
+        heave: Sequence[float],
+    ) -> AttitudeState:
+        """The state from each channel's ``(value, rate, acceleration)``."""
+        return cls(*itertools.chain.from_iterable(zip(roll, pitch, heave, strict=True)))
 
 
 #: The level attitude: every field zero.
@@ -209,19 +220,8 @@ class WaveAttitude:
     def at(self, t: float) -> AttitudeState:
         """The three sinusoids and their derivatives at time t >= 0 [s]."""
         require_time(t)
-        roll, roll_rate, roll_acc = sinusoid(*self.roll, t)
-        pitch, pitch_rate, pitch_acc = sinusoid(*self.pitch, t)
-        heave, heave_rate, heave_acc = sinusoid(*self.heave, t)
-        return AttitudeState(
-            roll,
-            pitch,
-            heave,
-            roll_rate,
-            pitch_rate,
-            heave_rate,
-            roll_acc,
-            pitch_acc,
-            heave_acc,
+        return AttitudeState.of_channels(
+            sinusoid(*self.roll, t), sinusoid(*self.pitch, t), sinusoid(*self.heave, t)
         )
 
 

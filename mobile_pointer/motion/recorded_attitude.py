@@ -95,20 +95,10 @@ class RecordedAttitude:
         require_time(t)
         if t > self.end_time:
             return self._end
-        (roll,), (roll_rate,), (roll_acc,) = self._channels[0].evaluate(t)
-        (pitch,), (pitch_rate,), (pitch_acc,) = self._channels[1].evaluate(t)
-        (heave,), (heave_rate,), (heave_acc,) = self._channels[2].evaluate(t)
-        return AttitudeState(
-            roll,
-            pitch,
-            heave,
-            roll_rate,
-            pitch_rate,
-            heave_rate,
-            roll_acc,
-            pitch_acc,
-            heave_acc,
+        roll, pitch, heave = (
+            tuple(v for (v,) in channel.evaluate(t)) for channel in self._channels
         )
+        return AttitudeState.of_channels(roll, pitch, heave)
 
 
 def _check_tilt(
