@@ -171,10 +171,17 @@ class PointingSimulation:
             parts = with_method(self.parts, choice.method)
             sampled = choice.path.run(parts, schedule, times)
         except PanAxisCrossingError as crossing:
+            now = self.parts.attitude  # on a rolling base: the true one, no IMU
+            sensing = now is not None and now.sensing
+            if now is not None:
+                now.sensing = False
             try:
                 self.parts.pointing.reference(self.parts.platform.state(crossing.time))
             except PointingSingularityError as exc:
                 raise self._singular(exc, f"at t = {crossing.time:.6g} s") from None
+            finally:
+                if now is not None:
+                    now.sensing = sensing
             raise
         return self._assemble(name, schedule, sampled, choice, load_s)
 
