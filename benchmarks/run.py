@@ -61,13 +61,11 @@ def bare_pinocchio(robot: mp.Robot, number: int) -> dict:
 
 
 def closed_loop(robot: mp.Robot, scenario, name: str) -> ClosedLoop:
-    simulation = PointingSimulation(robot, scenario)
+    parts = PointingSimulation(robot, scenario).parts
     controller = ComputedTorqueController(
-        simulation.controller_dynamics, design_gains(scenario, name)
+        parts.controller_dynamics, design_gains(scenario, name)
     )
-    return ClosedLoop(
-        simulation.platform, simulation.pointing, controller, simulation.plant
-    )
+    return ClosedLoop(parts.platform, parts.pointing, controller, parts.plant)
 
 
 def right_hand_side(robot: mp.Robot, number: int) -> dict:
